@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from panelbot.derivatives import quintic
+from panelbot.trajectory.derivatives import quintic
 
 DURATION = 3.0  # [s]
 RATE = 200.0  # [Hz]

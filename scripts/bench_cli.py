@@ -9,7 +9,8 @@ samples, a smooth move inside the joint limits), then times, each in a fresh pro
 (wall time and peak RSS):
 
 * baseline A: ``np.loadtxt`` + ``np.savetxt`` (``%.12g``) of t and six columns;
-* baseline B: ``np.loadtxt`` + panelbot's block writer (:mod:`panelbot.csv_write`), in one
+* baseline B: ``np.loadtxt`` + panelbot's block writer
+  (:mod:`panelbot.trajectory._csv_write`), in one
   process (B1) and as the CLI runs it (rows split over the CPUs, B);
 * the CLI: read, validate, derive q̇/q̈, RNEA, motor check, table, write ``t,tau1..tau6``;
   with and without the singular-configuration count.
@@ -32,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from panelbot.csv_write import write_columns
+from panelbot.trajectory._csv_write import write_columns
 
 BASELINE_A = """
 import sys, numpy as np
@@ -42,7 +43,7 @@ np.savetxt(sys.argv[2], data, delimiter=",", fmt="%.12g", header="t,tau1,tau2,ta
 """
 BASELINE_B = """
 import sys, numpy as np
-from panelbot.csv_write import write_columns
+from panelbot.trajectory._csv_write import write_columns
 data = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1)
 with open(sys.argv[2], "w") as stream:
     write_columns(stream, ["t"] + [f"tau{i}" for i in range(1, 7)], [data], workers=WORKERS)
@@ -94,9 +95,9 @@ def main(argv: list[str] | None = None) -> int:
             "baseline A: loadtxt + savetxt": [python, "-c", BASELINE_A, source, out],
             "baseline B1: loadtxt + block writer, 1 process": [python, "-c", one, source, out],
             "baseline B: loadtxt + block writer": [python, "-c", auto, source, out],
-            "panelbot-torques": [python, "-m", "panelbot.cli_torques", source, "--out", out],
+            "panelbot-torques": [python, "-m", "panelbot.cli.torques", source, "--out", out],
             "panelbot-torques --singular-tol 0": [
-                python, "-m", "panelbot.cli_torques", source, "--out", out, "--singular-tol", "0"
+                python, "-m", "panelbot.cli.torques", source, "--out", out, "--singular-tol", "0"
             ],
         }  # fmt: skip
         load_before = os.getloadavg()

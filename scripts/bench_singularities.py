@@ -17,8 +17,8 @@ import numpy as np
 import pinocchio as pin
 
 import panelbot
-from panelbot.singularity import det, sampling_box, sigma_min
-from panelbot.singularity_along import measures_along
+from panelbot.singularity.along import measures_along, sampling_box
+from panelbot.singularity.measures import det, sigma_min
 
 
 def main() -> None:

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 import panelbot
-from panelbot.arm_drawing import save_arm_picture
-from panelbot.singular_sets import sweep
+from panelbot.plots.arm import save_arm_picture
+from panelbot.singularity.sets import sweep
 
 #: Readable pose of the other joints [m, rad, rad, rad, rad, rad].
 POSE = np.array([0.3, 0.5, 0.9, -0.6, 0.8, 0.3])

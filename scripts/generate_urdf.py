@@ -6,8 +6,8 @@ Usage: python scripts/generate_urdf.py [--check]
 import argparse
 import sys
 
-from panelbot.cli_common import atomic_output
-from panelbot.loading import bundled_urdf_path, bundled_xacro_path, render_xacro
+from panelbot.files import atomic_output
+from panelbot.model.loading import bundled_urdf_path, bundled_xacro_path, render_xacro
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -4,7 +4,7 @@
 # ///
 """Replay a trajectory's inverse-dynamics torques open loop in MuJoCo; plot plan vs simulation.
 
-The torques come from robot.rnea, as in panelbot-torques (issue 7); see panelbot.replay.
+The torques come from robot.rnea, as in panelbot-torques (issue 7); see panelbot.mujoco.replay.
 
 Example:
     python scripts/replay_mujoco.py examples/quintic.csv --out out/replay.png
@@ -22,8 +22,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from panelbot import load_robot  # noqa: E402
-from panelbot.cli_common import atomic_path, run_cli  # noqa: E402
-from panelbot.replay import DEFAULT_SUBSTEPS, planned_trajectory, replay_robot  # noqa: E402
+from panelbot.cli._common import run_cli
+from panelbot.files import atomic_path  # noqa: E402
+from panelbot.mujoco.replay import DEFAULT_SUBSTEPS, planned_trajectory, replay_robot  # noqa: E402
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -73,7 +73,7 @@ def mimic_policy(name: str) -> str:
 @functools.cache
 def load(name: str, with_armature: bool = False):
     """(panelbot Robot, pinocchio Model, pinocchio Data) for a test robot, cached."""
-    from panelbot.robot import Robot
+    from panelbot.model.robot import Robot
 
     text = urdf_text(name)
     robot = Robot.from_urdf_string(text, source=name, mimic=mimic_policy(name))
@@ -111,7 +111,8 @@ def pin_frames(model, data, robot, q, names):
 def direct_evaluation(tape, inputs: np.ndarray, terms) -> np.ndarray:
     """Tape terms evaluated directly: every op on fresh arrays, in recording order.
 
-    The reference for :class:`panelbot.compiled.Program`, which reorders, fuses and reuses rows.
+    The reference for :class:`panelbot.core._compiler.Program`, which reorders, fuses and
+    reuses rows.
     """
     vals = list(inputs)
     for ufunc, a, b in tape.ops:

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from panelbot.robot import Robot
+from panelbot.model.robot import Robot
 
 #: Relative noise on every FK and Jacobian entry: a few ulps, what another BLAS or a
 #: reordered sum produces.

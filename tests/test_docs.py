@@ -9,7 +9,7 @@ DOCUMENTS = [ROOT / "README.md", ROOT / "robots" / "README.md", *sorted(ROOT.glo
 
 def defined_tests():
     names = set()
-    for path in (ROOT / "tests").glob("test_*.py"):
+    for path in (ROOT / "tests").rglob("test_*.py"):
         names.update(re.findall(r"^def (test_\w+)", path.read_text(encoding="utf-8"), re.M))
     return names
 
@@ -22,7 +22,7 @@ def test_every_cited_test_exists():
         # Names may be wrapped across lines inside backticks: join "name_\n   rest".
         text = re.sub(r"_\s*\n\s*", "_", text)
         for name in set(re.findall(r"\b(test_[a-z0-9_]+)", text)):
-            if name not in defined and not (ROOT / "tests" / f"{name}.py").exists():
+            if name not in defined and not any((ROOT / "tests").rglob(f"{name}.py")):
                 missing.append(f"{document.relative_to(ROOT)}: {name}")
     assert not missing, missing
 

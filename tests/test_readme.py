@@ -18,7 +18,7 @@ def test_python_examples_run():
 
 
 def test_toml_example_is_a_valid_task(tmp_path):
-    from panelbot.task_file import load_task
+    from panelbot.trajectory.task_file import load_task
 
     (example,) = blocks("toml")
     tomllib.loads(example)

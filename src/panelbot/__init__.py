@@ -7,8 +7,8 @@ __version__ = "0.1.0"
 
 
 def load_robot(path=None, armature=None, **xacro_args):
-    """Load a robot; see :func:`panelbot.loading.load_robot`."""
+    """Load a robot; see :func:`panelbot.model.loading.load_robot`."""
     # Imported on first call, so that ``import panelbot`` (e.g. for its exceptions) stays light.
-    from panelbot.loading import load_robot as _load_robot
+    from panelbot.model.loading import load_robot as _load_robot
 
     return _load_robot(path, armature=armature, **xacro_args)

@@ -1,39 +1,8 @@
-"""Print the summary of a robot model: joints, limits, masses, total mass, consistency."""
+"""``python -m panelbot``: the model summary (:mod:`panelbot.cli.summary`)."""
 
-from __future__ import annotations
-
-import argparse
 import sys
 
-from panelbot.cli_common import EXIT_OK, add_model_arguments, new_parser, parse_xacro_args, run_cli
-from panelbot.loading import bundled_xacro_path, urdf_text_for
-from panelbot.summary import model_summary
-
-PROG = "panelbot"
-EPILOG = """examples:
-  panelbot
-  panelbot --arg payload=0.2
-  panelbot --model robots/panelbot.urdf"""
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """Return the argument parser of ``panelbot``."""
-    parser = new_parser(PROG, __doc__, EPILOG)
-    add_model_arguments(parser)
-    return parser
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Run ``panelbot``; returns the exit status."""
-    args = build_parser().parse_args(argv)
-
-    def body() -> int:
-        text = urdf_text_for(args.model, **parse_xacro_args(args.arg))
-        print(model_summary(text, source=args.model or bundled_xacro_path().name))
-        return EXIT_OK
-
-    return run_cli(PROG, body)
-
+from panelbot.cli.summary import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,241 @@
+"""Find, classify and explain the singular configurations of a robot's tool Jacobian.
+
+Sweeps joint space with the batched Jacobian (seeded random samples over all joints, line
+scans over a grid of the chosen joints), refines singular configurations by root finding on
+det J or σmin, groups them into singular sets verified by resampling the other joints and
+names the lost motion. Prints the closed-form determinant when sympy is installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from panelbot.cli._common import EXIT_OK, run_cli
+from panelbot.exceptions import InputError
+from panelbot.files import atomic_output, atomic_path
+
+PROG = "panelbot-singularities"
+EPILOG = """example:
+  panelbot-singularities --rows full --grid q2,q3,q5:91 --samples 5000 --seed 1 \\
+      --json out/singular.json --plot out/singular.png
+
+joint keys are q1..qN in the model's joint order (as in the CSVs); angles are in rad."""
+#: Heatmap resolution (points per joint).
+HEATMAP_POINTS = 121
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``panelbot-singularities``."""
+    parser = _Parser(
+        prog=PROG,
+        description=__doc__,
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--model", help="URDF or xacro file (default: the bundled panelbot arm)")
+    parser.add_argument("--rows", choices=("full", "position", "orientation"), default="full")
+    parser.add_argument(
+        "--grid",
+        default="all:73",
+        metavar="JOINTS[:N]",
+        help="joints scanned line by line over N grid points of their range, e.g. q3,q5:91 "
+        "(default all:73)",
+    )
+    parser.add_argument("--samples", type=int, default=2000, help="random configurations")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every random draw")
+    parser.add_argument(
+        "--tolerance", type=float, default=1e-6, help="σmin below this is singular (default 1e-6)"
+    )
+    parser.add_argument("--within-limits", action="store_true", help="sample inside joint limits")
+    parser.add_argument("--no-symbolic", action="store_true", help="skip the sympy determinant")
+    parser.add_argument("--json", metavar="FILE", help="write the sets as JSON")
+    parser.add_argument("--plot", metavar="FILE", help="write manipulability heatmaps (PNG)")
+    return parser
+
+
+def parse_grid(text: str, n: int) -> tuple[list[int], int]:
+    """Parse ``JOINTS[:N]`` (``all`` or ``q2,q3``) into 0-based joints and points per joint."""
+    joints_text, _, points_text = text.partition(":")
+    try:
+        points = int(points_text) if points_text else 73
+    except ValueError:
+        raise InputError(f"--grid: N must be an integer, got {points_text!r}") from None
+    if points < 3:
+        raise InputError(f"--grid: need at least 3 points per joint, got {points}")
+    if joints_text in ("", "all"):
+        return list(range(n)), points
+    joints = []
+    for word in joints_text.split(","):
+        word = word.strip()
+        if not (word.startswith("q") and word[1:].isdigit() and 1 <= int(word[1:]) <= n):
+            raise InputError(f"--grid: unknown joint {word!r} (expected q1..q{n})")
+        joints.append(int(word[1:]) - 1)
+    return joints, points
+
+
+def grouped_sets(sweep) -> list[dict]:
+    """JSON entries: sets that fix the same single joint with the same lost motion are merged."""
+    entries: list[dict] = []
+    for s in sweep.sets:
+        keys = [f"q{k + 1}" for k in s.joints]
+        for entry in entries:
+            same = list(entry["joints"]) == keys and entry["lost_motion"] == s.lost_motion
+            if same and len(keys) == 1:
+                entry["joints"][keys[0]].append(s.joints[int(keys[0][1:]) - 1])
+                entry["verified_samples"] += s.verified_samples
+                entry["within_limits"].append(s.within_limits)
+                break
+        else:
+            entries.append(
+                {
+                    "joints": {f"q{k + 1}": [v] for k, v in s.joints.items()},
+                    "lost_motion": s.lost_motion,
+                    "verified_samples": s.verified_samples,
+                    "within_limits": [s.within_limits],
+                }
+            )
+    return entries
+
+
+def _symbolic(robot, rows: str) -> str | None:
+    try:
+        import sympy  # noqa: F401
+    except ImportError:
+        return None
+    from panelbot.singularity.symbolic import formula_string, jacobian_determinant
+
+    return formula_string(
+        jacobian_determinant(robot.urdf_text, rows, joint_names=robot.joint_names)
+    )
+
+
+def _progress_bar():
+    if not sys.stderr.isatty():
+        return None
+
+    def show(done: int, total: int) -> None:
+        filled = int(30 * done / total)
+        print(
+            f"\r[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} joints",
+            end="",
+            file=sys.stderr,
+        )
+        if done == total:
+            print(file=sys.stderr)
+
+    return show
+
+
+def _plot(robot, sweep, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from panelbot.singularity.along import robot_jacobian_fn
+    from panelbot.singularity.measures import manipulability
+
+    involved = sorted({k for s in sweep.sets for k in s.joints})
+    n = len(sweep.box[0])
+    if len(involved) < 2:
+        involved = (involved + [k for k in range(n) if k not in involved])[:2]
+    pairs = [(a, b) for i, a in enumerate(involved) for b in involved[i + 1 :]][:3]
+    figure = Figure(figsize=(5 * len(pairs), 4.4), layout="constrained")
+    fn = robot_jacobian_fn(robot)
+    for index, (a, b) in enumerate(pairs):
+        ax = figure.add_subplot(1, len(pairs), index + 1)
+        xa = np.linspace(sweep.box[0][a], sweep.box[1][a], HEATMAP_POINTS)
+        xb = np.linspace(sweep.box[0][b], sweep.box[1][b], HEATMAP_POINTS)
+        q = np.broadcast_to(sweep.q[0], (HEATMAP_POINTS, HEATMAP_POINTS, n)).copy()
+        q[..., a], q[..., b] = xa[None, :], xb[:, None]
+        image = ax.pcolormesh(xa, xb, manipulability(fn(q), sweep.rows), shading="auto")
+        figure.colorbar(image, ax=ax, label="manipulability √det(J Jᵀ)")
+        for s in sweep.sets:
+            for k, v in s.joints.items():
+                if k == a:
+                    ax.axvline(v, color="red", lw=1.2, ls="--")
+                elif k == b:
+                    ax.axhline(v, color="red", lw=1.2, ls="--")
+        ax.set_xlabel(f"q{a + 1}")
+        ax.set_ylabel(f"q{b + 1}")
+        ax.set_title(
+            f"{sweep.rows} rows; other joints at sample 0; red: singular sets", fontsize=8
+        )
+    with atomic_path(path) as temporary:
+        figure.savefig(temporary, dpi=100)
+
+
+def _run(args) -> int:
+    import panelbot
+    from panelbot.singularity.sets import sweep as run_sweep
+
+    if args.samples < 1:
+        raise InputError(f"--samples must be at least 1, got {args.samples}")
+    if not args.tolerance > 0:
+        raise InputError(f"--tolerance must be positive, got {args.tolerance}")
+    robot = panelbot.load_robot(args.model)
+    joints, points = parse_grid(args.grid, robot.nv)
+    formula = None if args.no_symbolic else _symbolic(robot, args.rows)
+    result = run_sweep(
+        robot,
+        rows=args.rows,
+        grid_joints=joints,
+        grid_points=points,
+        samples=args.samples,
+        seed=args.seed,
+        tolerance=args.tolerance,
+        within_limits=args.within_limits,
+        progress=_progress_bar(),
+    )
+    entries = grouped_sets(result)
+    kind = "det J" if result.q.shape[1] == (6 if args.rows == "full" else 3) else "det(J Jᵀ)"
+    print(f"model: {args.model or 'bundled panelbot'} (nv = {robot.nv}); rows: {args.rows}")
+    print(
+        f"generic rank {result.generic_rank}; {args.samples} samples; tolerance {args.tolerance:g}"
+    )
+    print(f"{kind} = {formula}" if formula is not None else "symbolic determinant: not computed")
+    print(f"min σ over samples: {float(np.min(result.sigma)):.3g}")
+    for entry in entries:
+        values = "; ".join(
+            f"{k} ∈ {{{', '.join(f'{v:.6g}' for v in vs)}}}" for k, vs in entry["joints"].items()
+        )
+        print(
+            f"singular set: {values} rad (verified on {entry['verified_samples']}) "
+            f"-> {entry['lost_motion']}"
+        )
+    if not entries:
+        print("no singular set of the form 'some joints fixed, the others free' was found")
+    if args.json:
+        report = {
+            "det_formula": formula,
+            "sets": entries,
+            "samples": args.samples,
+            "tolerance": args.tolerance,
+            "rows": args.rows,
+            "generic_rank": result.generic_rank,
+            "unexplained_singular_points": result.unexplained,
+        }
+        with atomic_output(args.json) as stream:
+            json.dump(report, stream, indent=2)
+            stream.write("\n")
+    if args.plot:
+        _plot(robot, result, args.plot)
+    return EXIT_OK
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``panelbot-singularities``; return the exit status (0, or 2 on bad input)."""
+    args = build_parser().parse_args(argv)
+    return run_cli(PROG, lambda: _run(args))
+
+
+__all__ = ["build_parser", "main"]

@@ -1,0 +1,256 @@
+"""panelbot-torques: joint forces/torques along a trajectory, a motor check and plots.
+
+Reads a trajectory CSV (t, q1..qN, optionally qd1..qdN and qdd1..qddN), derives the missing
+rates, runs inverse dynamics, prints one row per joint (link-side peak and RMS effort,
+motor torque and speed against the pull-out curve, margin, verdict, the smallest gear ratio
+that would pass) and writes the link-side efforts (CSV) and a plot. The computation itself
+(model, efforts, near-singular count) is :mod:`panelbot.drives.torque_job`; this module parses,
+validates and prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from panelbot.cli._common import EXIT_CHECK_FAILED, EXIT_OK, new_parser, run_cli
+from panelbot.drives.motor_check import format_table
+from panelbot.drives.motors import load_motors
+from panelbot.drives.torque_job import (
+    DEFAULT_SINGULAR_TOL,
+    attach_drives,
+    check_joints,
+    joint_rates,
+    link_efforts,
+    load_model,
+    singular_samples,
+)
+from panelbot.exceptions import InputError
+from panelbot.files import atomic_output
+from panelbot.physics import DEFAULT_GRAVITY
+from panelbot.plots.torques import FORMATS, plot_torques
+from panelbot.trajectory.csv_io import read_trajectory, write_columns
+
+PROG = "panelbot-torques"
+EPILOG = """\
+example:
+  panelbot-torques examples/quintic.csv --out out/torques.csv --plot out/torques.png
+  panelbot-torques traj.csv --payload 0.2 --backend pinocchio --check --strict
+
+torques: the CSV holds link-side efforts (rigid-body inverse dynamics without rotor
+inertia) [N for prismatic, N·m for revolute joints]; motor-side torque adds the rotor
+inertia once: tau/(ratio*efficiency) + J_rotor*ratio*qdd. Exit status: 0 ok, 1 a limit or
+motor check failed (with --check), 2 bad input.
+"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the argument parser of ``panelbot-torques``."""
+    parser = new_parser(PROG, __doc__, EPILOG)
+    parser.add_argument("trajectory", help="trajectory CSV: t [s], q1..qN [m or rad], ...")
+    parser.add_argument("--model", help="URDF or xacro file (default: the bundled arm)")
+    parser.add_argument(
+        "--payload",
+        type=float,
+        default=0.0,
+        metavar="KG",
+        help="point mass at tool0 [kg] (default 0)",
+    )
+    parser.add_argument(
+        "--gravity",
+        default=",".join(f"{g:g}" for g in DEFAULT_GRAVITY),
+        metavar="GX,GY,GZ",
+        help="gravity in world axes [m/s²] (default %(default)s)",
+    )
+    parser.add_argument(
+        "--backend",
+        choices=("numpy", "pinocchio"),
+        default="numpy",
+        help="inverse dynamics: panelbot's RNEA or pinocchio.rnea",
+    )
+    parser.add_argument("--out", metavar="FILE", help="CSV t,tau1..tauN ('-' for stdout)")
+    parser.add_argument(
+        "--plot", metavar="FILE", help="plot, format from extension: " + ", ".join(FORMATS)
+    )
+    parser.add_argument(
+        "--motors", metavar="FILE", help="motors TOML (default: the bundled NEMA-23/34/17 set)"
+    )
+    parser.add_argument(
+        "--check", action="store_true", help="exit 1 when a limit is exceeded or a motor fails"
+    )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="positions outside the URDF limits are an error, not a warning",
+    )
+    parser.add_argument(
+        "--degrees", action="store_true", help="revolute columns in deg, deg/s, deg/s²"
+    )
+    parser.add_argument(
+        "--singular-tol",
+        type=float,
+        default=DEFAULT_SINGULAR_TOL,
+        metavar="SIGMA",
+        help="flag samples whose tool0 Jacobian has σmin "
+        f"below this (default {DEFAULT_SINGULAR_TOL:g})",
+    )
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``panelbot-torques``; return the exit status (0, 1 with --check, 2 bad input)."""
+    args = build_parser().parse_args(argv)
+    return run_cli(PROG, lambda: _run(args))
+
+
+def _warn(message: str) -> None:
+    print(f"{PROG}: warning: {message}", file=sys.stderr)
+
+
+def _parse_gravity(text: str) -> np.ndarray:
+    try:
+        values = np.array([float(part) for part in text.split(",")])
+    except ValueError:
+        values = np.array([])
+    if values.shape != (3,) or not np.isfinite(values).all():
+        raise InputError(f"--gravity: expected three numbers GX,GY,GZ [m/s²], got {text!r}")
+    return values
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    source = Path(args.trajectory).resolve()
+    for option, value in (("--out", args.out), ("--plot", args.plot)):
+        if value is None or value == "-" and option == "--out":
+            continue
+        path = Path(value)
+        if path.resolve() == source:
+            raise InputError(f"{option} {value}: would overwrite the input trajectory")
+        if not (path.parent if str(path.parent) else Path(".")).is_dir():
+            raise InputError(f"{option} {value}: folder {path.parent} does not exist")
+    if args.plot is not None and Path(args.plot).suffix.lower() not in FORMATS:
+        raise InputError(f"--plot {args.plot}: format must be one of {', '.join(FORMATS)}")
+    if args.out == "-" and args.plot == "-":
+        raise InputError("--plot cannot be '-'")
+
+
+def _position_limits(robot, trajectory, strict: bool) -> int:
+    """Warn (or fail with ``strict``) on positions outside the URDF limits; count joints."""
+    count = 0
+    for i, name in enumerate(robot.joint_names):
+        column = trajectory.q[:, i]
+        outside = (column < robot.lower[i]) | (column > robot.upper[i])
+        if not outside.any():
+            continue
+        row = int(np.argmax(outside))
+        unit = "m" if robot.joint_types[i] == "prismatic" else "rad"
+        message = (
+            f"{trajectory.source}, line {trajectory.line_of(row)}, column q{i + 1}: {name} "
+            f"position {column[row]:.6g} {unit} outside its limits "
+            f"[{robot.lower[i]:.6g}, {robot.upper[i]:.6g}] ({int(outside.sum())} samples)"
+        )
+        if strict:
+            raise InputError(message)
+        _warn(message)
+        count += 1
+    return count
+
+
+def _run(args: argparse.Namespace) -> int:
+    _check_outputs(args)
+    gravity = _parse_gravity(args.gravity)
+    if not (math.isfinite(args.payload) and args.payload >= 0):
+        raise InputError(f"--payload: expected a mass >= 0 [kg], got {args.payload!r}")
+    if not (math.isfinite(args.singular_tol) and args.singular_tol >= 0):
+        raise InputError(f"--singular-tol: expected a number >= 0, got {args.singular_tol!r}")
+    drives = load_motors(args.motors)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = load_model(args.model, args.payload)
+    for warning in caught:
+        _warn(str(warning.message))
+    drives = attach_drives(robot, drives, args.motors is not None, args.motors or "motors")
+    prismatic = [kind == "prismatic" for kind in robot.joint_types]
+    trajectory = read_trajectory(
+        args.trajectory,
+        robot.nv,
+        angular=[not linear for linear in prismatic],
+        degrees=args.degrees,
+        min_samples=1,  # joint_rates asks for more only when it must derive the rates
+    )
+    qd, qdd, how = joint_rates(trajectory)
+    violations = _position_limits(robot, trajectory, args.strict)
+    tau = link_efforts(robot, trajectory.q, qd, qdd, gravity, args.backend)
+    results = check_joints(robot, tau, qd, qdd, drives)
+    singular = singular_samples(robot, trajectory.q, args.singular_tol)
+    report = sys.stderr if args.out == "-" else sys.stdout
+    t = trajectory.t
+    print(
+        f"{trajectory.source}: {t.size} samples, t = {t[0]:.6g} … {t[-1]:.6g} s; {how}; "
+        f"backend {args.backend}; payload {args.payload:g} kg",
+        file=report,
+    )
+    print(format_table(results), end="", file=report)
+    _summary_lines(results, singular, t, report)
+    if args.plot:
+        plot_torques(
+            args.plot,
+            t,
+            tau,
+            qd,
+            qdd,
+            robot.joint_names,
+            prismatic,
+            robot.effort_limit,
+            drives,
+            title=Path(args.trajectory).name,
+        )
+    if args.out:
+        names = ["t"] + [f"tau{i + 1}" for i in range(robot.nv)]
+        if args.out == "-":
+            write_columns("-", names, [t, tau])
+        else:
+            with atomic_output(args.out) as stream:
+                write_columns(stream, names, [t, tau])
+    failed = violations > 0 or not all(result.ok for result in results)
+    return EXIT_CHECK_FAILED if args.check and failed else EXIT_OK
+
+
+def _summary_lines(results, singular, t: np.ndarray, stream) -> None:
+    for r in results:
+        unit, rate = ("N", "m/s") if r.linear else ("N·m", "rad/s")
+        if r.effort_exceeded:
+            print(
+                f"{r.joint}: |effort| above the URDF limit {r.effort_limit:g} {unit} at "
+                f"{r.effort_exceeded} samples",
+                file=stream,
+            )
+        if r.velocity_exceeded:
+            print(
+                f"{r.joint}: |rate| above the URDF limit {r.velocity_limit:g} {rate} at "
+                f"{r.velocity_exceeded} samples",
+                file=stream,
+            )
+        if r.drive is not None and r.verdict != "PASS":
+            print(
+                f"{r.joint}: {r.drive.motor.name} {r.verdict} first worst at "
+                f"t = {t[r.worst_row]:.6g} s",
+                file=stream,
+            )
+    if singular is None:
+        print("singularity check skipped (--singular-tol 0 or no tool0 frame)", file=stream)
+    else:
+        count, first, tol = singular
+        where = f", first at t = {t[first]:.6g} s" if count else ""
+        print(
+            f"near-singular samples (σmin of the tool0 Jacobian < {tol:g}): {count}{where}",
+            file=stream,
+        )
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,246 @@
+"""Batched recursive Newton–Euler inverse dynamics, gravity and mass matrix.
+
+The recursion is the one of Craig (and of the report's Figure 9), with its slips fixed (see
+``docs/report-errata.md``). Every body frame has its z axis on the joint axis, so with
+``R = parent_R_body(q)`` and ``P`` the body origin in the parent frame:
+
+Outward, from the base (``a_world = −g``, ``ω_world = ω̇_world = 0``)::
+
+    ω_i  = Rᵀω_p + q̇ z                                   (revolute; prismatic: Rᵀω_p)
+    ω̇_i  = Rᵀω̇_p + (Rᵀω_p) × q̇ z + q̈ z                   (prismatic: Rᵀω̇_p)
+    a_i  = Rᵀ(a_p + ω̇_p × P + ω_p × (ω_p × P))           (prismatic: + 2ω_i × q̇ z + q̈ z)
+    a_ci = a_i + ω̇_i × c_i + ω_i × (ω_i × c_i)
+    F_i  = m_i a_ci,   N_i = I_ci ω̇_i + ω_i × I_ci ω_i
+
+Inward, from the leaves (children ``k`` of ``i``; external wrench ``(f_e, n_e)`` at the origin)::
+
+    f_i = F_i − f_e + Σ R_k f_k
+    n_i = N_i + c_i × F_i − n_e + Σ (R_k n_k + P_k × R_k f_k)
+    τ_i = n_i · z  (revolute)   or   f_i · z  (prismatic),   plus armature_i q̈_i
+
+:func:`_rnea_chunk` is that recursion, written once on vectors of three *terms* (a row of a
+chunk of samples, or a float constant). It runs once per model on a
+:class:`~panelbot.core._tape.Tape`, which records it with constants folded (joint rotations that
+permute axes, zero offsets, zero gravity components and, for the mass matrix, zero velocities
+and unit accelerations cost nothing); :mod:`panelbot.core._compiler` turns the record into a short
+list of ufunc calls replayed on every chunk of ``CHUNK`` samples into preallocated rows.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from panelbot.core._compiler import Program, angles, cached, run, run_on_angles
+from panelbot.core._tape import IDENTITY, Tape, snapped
+from panelbot.core.multibody import Frame, MultibodyModel
+
+#: Samples per chunk: the live rows of the program stay in L2 cache, and the ≈ 0.5 µs of
+#: Python per ufunc call is spread over enough samples (4096 and 8192 measured best of
+#: 2048–16384 on the benchmark machine, see docs/performance.md).
+CHUNK = 4096
+#: Inertia entries below this fraction of the body's largest are rounding residue of merging
+#: fixed links, folded as exact zeros.
+INERTIA_SNAP = 1e-15
+ZERO = (0.0, 0.0, 0.0)
+_PROGRAMS: dict[int, tuple] = {}  # id(model) -> (weakref to the model, {key: Program})
+
+
+def _rnea_chunk(t: Tape, model: MultibodyModel, joint, minus_g, ext, armature) -> list:
+    """The Newton–Euler recursion on tape terms.
+
+    Args:
+        t: the tape.
+        model: the multibody model.
+        joint: per body ``(cos q, sin q, q, q̇, q̈)`` terms.
+        minus_g: ``−g`` in world axes, a vector of float terms [m/s²].
+        ext: per body None, or the external (force, moment) at its origin, body axes.
+        armature: (nv,) [kg or kg·m²].
+
+    Returns:
+        τ terms, one per joint [N or N·m].
+    """
+    nv, parent, prismatic = model.nv, model.parent, model.prismatic
+    rot, pos = snapped(model.parent_R_body), snapped(model.parent_p_body)
+    w, wd, a, f, nm, origin = ([None] * nv for _ in range(6))
+    for i in range(nv):  # outward: velocities and accelerations, then each body's own wrench
+        p = parent[i]
+        c, s, q, qd, qdd = joint[i]
+        origin[i] = tuple(float(x) for x in pos[i])
+        if prismatic[i]:
+            origin[i] = t.v_add(origin[i], t.v_scale(q, tuple(rot[i][:, 2].tolist())))
+        if p < 0:  # parent is the world: at rest, accelerating at −g
+            lin, w_in, wd_in = minus_g, ZERO, ZERO
+        else:
+            P, w_p, wd_p = origin[i], w[p], wd[p]
+            lin = t.v_add(a[p], t.v_add(t.cross(wd_p, P), t.cross(w_p, t.cross(w_p, P))))
+            w_in, wd_in = t.apply(rot[i].T, w_p), t.apply(rot[i].T, wd_p)
+        a_in = t.apply(rot[i].T, lin)
+        if prismatic[i]:
+            w_i, wd_i = w_in, wd_in
+            coriolis = t.cross(w_i, (0.0, 0.0, t.scale(2.0, qd)))  # 2ω × q̇z
+            a_i = t.v_add(a_in, t.v_add(coriolis, (0.0, 0.0, qdd)))
+        else:
+            w_pi = t.v_rot_z_t(c, s, w_in)  # parent's ω in body axes
+            w_i = t.v_add(w_pi, (0.0, 0.0, qd))
+            wd_i = t.v_add(t.v_rot_z_t(c, s, wd_in), t.cross(w_pi, (0.0, 0.0, qd)))
+            wd_i = t.v_add(wd_i, (0.0, 0.0, qdd))
+            a_i = t.v_rot_z_t(c, s, a_in)
+        w[i], wd[i], a[i] = w_i, wd_i, a_i
+        com = tuple(float(x) for x in model.com[i])
+        inertia = snapped(model.inertia[i], INERTIA_SNAP * np.abs(model.inertia[i]).max())
+        a_c = t.v_add(a_i, t.v_add(t.cross(wd_i, com), t.cross(w_i, t.cross(w_i, com))))
+        force = t.v_scale(float(model.mass[i]), a_c)
+        moment = t.v_add(t.apply(inertia, wd_i), t.cross(w_i, t.apply(inertia, w_i)))
+        moment = t.v_add(moment, t.cross(com, force))
+        if ext[i] is not None:
+            force, moment = t.v_sub(force, ext[i][0]), t.v_sub(moment, ext[i][1])
+        f[i], nm[i] = force, moment
+    tau = [None] * nv
+    for i in range(nv - 1, -1, -1):  # inward: children were finished before their parent
+        tau[i] = t.add(
+            f[i][2] if prismatic[i] else nm[i][2], t.scale(float(armature[i]), joint[i][4])
+        )
+        p = parent[i]
+        if p < 0:
+            continue
+        rf, rn = f[i], nm[i]
+        if not prismatic[i]:
+            c, s = joint[i][:2]
+            rf, rn = t.v_rot_z(c, s, rf), t.v_rot_z(c, s, rn)
+        rf, rn = t.apply(rot[i], rf), t.apply(rot[i], rn)
+        f[p] = t.v_add(f[p], rf)
+        nm[p] = t.v_add(nm[p], t.v_add(rn, t.cross(origin[i], rf)))
+    return tau
+
+
+def _external(t: Tape, model: MultibodyModel, joint, frames: tuple, first_input: int) -> list:
+    """Per-body external wrenches at the body origin in body axes, from world-aligned inputs.
+
+    Wrench ``e`` of ``frames`` is the 6 input rows from ``first_input + 6e`` (force, moment at
+    the frame origin, world axes). Returns a list of None or (force, moment) per body.
+    """
+    ext = [None] * model.nv
+    world_cols: dict[int, tuple] = {-1: IDENTITY}
+    needed = sorted({b for frame in frames for b in model.ancestors(frame.body)})
+    for i in needed:  # world_R_body by columns, outward (parents come first)
+        cols = t.mat_mat(world_cols[int(model.parent[i])], snapped(model.parent_R_body[i]))
+        if not model.prismatic[i]:
+            cols = t.rot_z(cols, joint[i][0], joint[i][1])
+        world_cols[i] = cols
+    for e, frame in enumerate(frames):
+        if frame.body < 0:
+            continue  # a wrench on the fixed root link moves nothing
+        rows = [(1.0, first_input + 6 * e + k) for k in range(6)]
+        cols = world_cols[frame.body]
+        force = tuple(t.dot(col, rows[:3]) for col in cols)  # world_R_bodyᵀ f
+        moment = tuple(t.dot(col, rows[3:]) for col in cols)
+        p_frame = tuple(float(x) for x in snapped(frame.body_T_frame[:3, 3]))
+        moment = t.v_add(moment, t.cross(p_frame, force))  # moved to the body origin
+        old = ext[frame.body]
+        ext[frame.body] = (
+            (force, moment) if old is None else (t.v_add(old[0], force), t.v_add(old[1], moment))
+        )
+    return ext
+
+
+def _joint_terms(nv: int) -> list:
+    """Per body ``(cos q, sin q, q, q̇, q̈)`` on input rows [cos; sin; q; q̇; q̈] (5·nv)."""
+    return [tuple((1.0, k * nv + i) for k in range(5)) for i in range(nv)]
+
+
+def _record_rnea(model, gravity, armature, frames: tuple) -> tuple[Tape, list]:
+    """Tape and τ terms of the recursion, inputs [cos q; sin q; q; q̇; q̈; wrenches]."""
+    tape = Tape(5 * model.nv + 6 * len(frames))
+    joint = _joint_terms(model.nv)
+    ext = _external(tape, model, joint, frames, 5 * model.nv)
+    minus_g = tuple(float(-x) for x in gravity)
+    return tape, _rnea_chunk(tape, model, joint, minus_g, ext, armature)
+
+
+def _rnea_program(model, gravity, armature, frames: tuple) -> Program:
+    """The compiled recursion, cached with the model per gravity, armature and wrench frames."""
+    key = ("rnea", gravity.tobytes(), armature.tobytes(), *(frame.key for frame in frames))
+    return cached(
+        _PROGRAMS, model, key, lambda: Program(*_record_rnea(model, gravity, armature, frames))
+    )
+
+
+def rnea(
+    model: MultibodyModel,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    gravity: np.ndarray,
+    armature: np.ndarray,
+    f_ext: list[tuple[Frame, np.ndarray]] | None = None,
+    chunk: int | None = None,
+) -> np.ndarray:
+    """Inverse dynamics ``τ = M q̈ + C q̇ + g − Σ J_worldᵀ f`` over a batch.
+
+    Args:
+        model: the multibody model.
+        q: joint positions [m or rad], shape (N, nv).
+        qd: joint velocities [m/s or rad/s], shape (N, nv).
+        qdd: joint accelerations [m/s² or rad/s²], shape (N, nv).
+        gravity: gravity acceleration in world axes, (3,) [m/s²].
+        armature: reflected rotor inertia, (nv,) [kg or kg·m²].
+        f_ext: pairs (frame, wrench of shape (N, 6)): force [N] then moment [N·m] applied to
+            the robot at the frame origin, world-aligned axes.
+        chunk: samples per chunk (default ``CHUNK``); results do not depend on it, bit for bit.
+
+    Returns:
+        Joint efforts [N or N·m], shape (N, nv).
+    """
+    n_total, nv = q.shape
+    f_ext = list(f_ext or [])
+    gravity = np.asarray(gravity, dtype=float)
+    armature = np.asarray(armature, dtype=float)
+    prog = _rnea_program(model, gravity, armature, tuple(frame for frame, _ in f_ext))
+    wrenches = [w for _, w in f_ext]
+
+    def fill(inputs, start, stop):
+        angles(q[start:stop], inputs, nv)
+        inputs[3 * nv : 4 * nv] = qd[start:stop].T
+        inputs[4 * nv : 5 * nv] = qdd[start:stop].T
+        for e, w in enumerate(wrenches):
+            inputs[5 * nv + 6 * e : 5 * nv + 6 * e + 6] = w[start:stop].T
+
+    return run(prog, n_total, np.empty((n_total, nv)), CHUNK if chunk is None else chunk, fill)
+
+
+def _mass_program(model: MultibodyModel, armature: np.ndarray) -> Program:
+    def build():
+        nv = model.nv
+        tape = Tape(3 * nv)
+        cos_sin_q = _joint_terms(nv)
+        cols = []
+        for j in range(nv):  # column j: no gravity, at rest, unit acceleration of joint j
+            joint = [(*cos_sin_q[i][:3], 0.0, float(i == j)) for i in range(nv)]
+            cols.append(_rnea_chunk(tape, model, joint, ZERO, [None] * nv, armature))
+        return Program(tape, [cols[max(r, c)][min(r, c)] for r in range(nv) for c in range(nv)])
+
+    return cached(_PROGRAMS, model, ("mass", armature.tobytes()), build)
+
+
+def mass_matrix(
+    model: MultibodyModel, q: np.ndarray, armature: np.ndarray, chunk: int | None = None
+) -> np.ndarray:
+    """Joint-space mass matrix, armature on the diagonal, by Newton–Euler with unit q̈.
+
+    Column j of ``M(q)`` is ``rnea(q, 0, e_j)`` without gravity, all nv columns in one compiled
+    program; entry (r, c) is taken from column max(r, c), so M is exactly symmetric.
+
+    Args:
+        model: the multibody model.
+        q: joint positions [m or rad], shape (N, nv).
+        armature: reflected rotor inertia, (nv,) [kg or kg·m²].
+        chunk: samples per chunk (default ``CHUNK``).
+
+    Returns:
+        Mass matrices, shape (N, nv, nv) [kg, kg·m or kg·m²].
+    """
+    n, nv = q.shape
+    prog = _mass_program(model, np.asarray(armature, dtype=float))
+    out = np.empty((n, nv, nv))
+    run_on_angles(prog, q, out.reshape(n, nv * nv), CHUNK if chunk is None else chunk)
+    return out

@@ -1,0 +1,274 @@
+"""Motor check: link-side efforts → motor torque and speed → margins against pull-out curves.
+
+Which torque is which (no double counting):
+
+* **link-side effort** τ [N·m or N]: the torque (force) the transmission output applies to
+  the link, i.e. rigid-body inverse dynamics *without* rotor inertia. It is what the CSV
+  output holds and what the URDF effort limit is compared with.
+* **reflected rotor inertia** (armature) J·r² [kg·m² or kg]: the core's ``armature``. The CLI
+  loads the model with it, so ``robot.rnea`` returns τ + J·r²·q̈; it then subtracts
+  J·r²·q̈ to get τ, and adds the rotor's own share once, on the motor side:
+* **motor-side torque** τₘ = τ / (r·η) + J·r·q̈ [N·m], motor speed ωₘ = r·|q̇| [rad/s],
+  compared with the pull-out torque interpolated at ωₘ (zero beyond the curve's last
+  speed). η divides the load torque whatever the power flow's direction (conservative).
+
+For screws r = 2π/lead [rad/m], so the same formulas give the motor torque of a linear
+axis; its available *thrust* is ``available_torque(ωₘ)·r·η`` [N] (the force–speed curve).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from panelbot.drives.motors import RPM, Drive
+
+#: Candidate gear ratios for the smallest-ratio search: 1 to 100 in 1 % steps.
+RATIO_GRID = 1.01 ** np.arange(0, 464)
+
+
+def motor_torque(tau: np.ndarray, qdd: np.ndarray, drive: Drive, ratio: float | None = None):
+    """Required motor torque τ/(r·η) + J·r·q̈.
+
+    Args:
+        tau: link-side effort without rotor inertia [N·m or N], shape (n,).
+        qdd: joint acceleration [rad/s² or m/s²], shape (n,).
+        drive: the joint's drive.
+        ratio: override of ``drive.ratio`` [rad/rad or rad/m].
+
+    Returns:
+        Motor torque [N·m], shape (n,).
+    """
+    r = drive.ratio if ratio is None else ratio
+    return tau / (r * drive.efficiency) + drive.motor.rotor_inertia * r * qdd
+
+
+def motor_speed(qd: np.ndarray, drive: Drive, ratio: float | None = None) -> np.ndarray:
+    """Motor speed r·|q̇| [rad/s] from joint rate ``qd`` [rad/s or m/s], shape (n,)."""
+    return (drive.ratio if ratio is None else ratio) * np.abs(qd)
+
+
+def available_effort(qd: np.ndarray, drive: Drive) -> np.ndarray:
+    """Link-side effort the drive can give at joint rate ``qd`` [rad/s or m/s] (force–speed).
+
+    Returns:
+        ``available_torque(r·|q̇|)·r·η`` [N·m, or N for screws], shape of ``qd``.
+    """
+    speed = motor_speed(qd, drive)
+    return drive.motor.available_torque(speed) * drive.ratio * drive.efficiency
+
+
+@dataclass(frozen=True)
+class JointResult:
+    """Check of one joint over a trajectory (efforts [N·m] or [N], speeds [rad/s]).
+
+    Attributes:
+        joint: joint name.
+        linear: True for a prismatic joint (efforts in N).
+        peak_effort: max |τ| link side.
+        rms_effort: RMS of τ link side.
+        effort_limit: URDF effort limit (inf if none).
+        effort_exceeded: samples with |τ| > effort_limit.
+        peak_rate: max |q̇| [rad/s or m/s].
+        velocity_limit: URDF velocity limit [rad/s or m/s].
+        velocity_exceeded: samples with |q̇| > velocity_limit.
+        drive: the drive, or None when the motors file has none for this joint.
+        peak_motor_torque: max |τₘ| [N·m].
+        peak_motor_speed: max ωₘ [rad/s].
+        worst_row: sample index of the smallest margin.
+        worst_motor_torque: |τₘ| there [N·m].
+        worst_motor_speed: ωₘ there [rad/s].
+        worst_available: pull-out torque there [N·m].
+        margin: 1 − |τₘ|/available there (−inf when available is 0).
+        verdict: ``PASS``, ``FAIL torque``, ``FAIL speed`` or ``no motor``.
+        min_ratio: geared joints: smallest ratio of :data:`RATIO_GRID` that passes (None if
+            none does or the joint is not geared).
+    """
+
+    joint: str
+    linear: bool
+    peak_effort: float
+    rms_effort: float
+    effort_limit: float
+    effort_exceeded: int
+    peak_rate: float
+    velocity_limit: float
+    velocity_exceeded: int
+    drive: Drive | None = None
+    peak_motor_torque: float = math.nan
+    peak_motor_speed: float = math.nan
+    worst_row: int = 0
+    worst_motor_torque: float = math.nan
+    worst_motor_speed: float = math.nan
+    worst_available: float = math.nan
+    margin: float = math.nan
+    verdict: str = "no motor"
+    min_ratio: float | None = None
+
+    @property
+    def ok(self) -> bool:
+        """True when no limit is exceeded and the motor (if any) passes."""
+        motor_ok = self.verdict in ("PASS", "no motor")
+        return motor_ok and not self.effort_exceeded and not self.velocity_exceeded
+
+
+def _margins(tau_m: np.ndarray, speed: np.ndarray, drive: Drive) -> tuple[np.ndarray, ...]:
+    available = drive.motor.available_torque(speed)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        margin = np.where(available > 0, 1.0 - np.abs(tau_m) / available, -np.inf)
+    return available, margin
+
+
+def check_joint(
+    joint: str,
+    tau: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    drive: Drive | None,
+    *,
+    linear: bool = False,
+    effort_limit: float = math.inf,
+    velocity_limit: float = math.inf,
+) -> JointResult:
+    """Check one joint: URDF limits, and the motor at every sample.
+
+    Args:
+        joint: joint name.
+        tau: link-side effort without rotor inertia [N·m or N], shape (n,).
+        qd: joint rate [rad/s or m/s], shape (n,).
+        qdd: joint acceleration [rad/s² or m/s²], shape (n,).
+        drive: the joint's drive, or None.
+        linear: True for a prismatic joint.
+        effort_limit: URDF effort limit [N·m or N].
+        velocity_limit: URDF velocity limit [rad/s or m/s].
+
+    Returns:
+        The :class:`JointResult`.
+    """
+    size, rate = np.abs(tau), np.abs(qd)
+    base = dict(
+        joint=joint,
+        linear=linear,
+        peak_effort=float(np.max(size)),
+        rms_effort=float(np.sqrt(np.mean(tau * tau))),
+        effort_limit=float(effort_limit),
+        effort_exceeded=int(np.count_nonzero(size > effort_limit)),
+        peak_rate=float(np.max(rate)),
+        velocity_limit=float(velocity_limit),
+        velocity_exceeded=int(np.count_nonzero(rate > velocity_limit)),
+    )
+    if drive is None:
+        return JointResult(**base)
+    tau_m = motor_torque(tau, qdd, drive)
+    speed = motor_speed(qd, drive)
+    available, margin = _margins(tau_m, speed, drive)
+    worst = int(np.argmin(margin))
+    if speed.max() > drive.motor.curve_speed[-1]:
+        verdict = "FAIL speed"
+    else:
+        verdict = "PASS" if margin[worst] >= 0 else "FAIL torque"
+    return JointResult(
+        **base,
+        drive=drive,
+        peak_motor_torque=float(np.max(np.abs(tau_m))),
+        peak_motor_speed=float(np.max(speed)),
+        worst_row=worst,
+        worst_motor_torque=float(abs(tau_m[worst])),
+        worst_motor_speed=float(speed[worst]),
+        worst_available=float(available[worst]),
+        margin=float(margin[worst]),
+        verdict=verdict,
+        min_ratio=smallest_ratio(tau, qd, qdd, drive) if drive.geared else None,
+    )
+
+
+def smallest_ratio(
+    tau: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    drive: Drive,
+    grid: Sequence[float] = RATIO_GRID,
+) -> float | None:
+    """Smallest gear ratio of ``grid`` at which the motor passes at every sample.
+
+    The required torque |τ/(rη) + J r q̈| and the speed r|q̇| both change with r, so the
+    pass set need not be an interval; candidates are tried in increasing order. Each is
+    first tested on a small set of critical samples and only then on all samples; a
+    sample that fails the full test joins the set. The answer is exact on the grid.
+
+    Args:
+        tau: link-side effort without rotor inertia [N·m], shape (n,).
+        qd: joint rate [rad/s], shape (n,).
+        qdd: joint acceleration [rad/s²], shape (n,).
+        drive: the joint's drive (its ratio is ignored).
+        grid: candidate ratios [rad/rad], increasing.
+
+    Returns:
+        The ratio, or None if no candidate passes.
+    """
+    load = tau / drive.efficiency
+    inertial = drive.motor.rotor_inertia * qdd
+    rate = np.abs(qd)
+    top = drive.motor.curve_speed[-1]
+
+    def excess(ratio: float, rows) -> np.ndarray:
+        required = np.abs(load[rows] / ratio + inertial[rows] * ratio)
+        speed = ratio * rate[rows]
+        available = drive.motor.available_torque(speed)
+        return np.where(speed > top, np.inf, required - available)
+
+    keys = (load, -load, inertial, -inertial, rate, np.abs(load) + np.abs(inertial))
+    critical = sorted({int(np.argmax(key)) for key in keys})
+    for ratio in grid:
+        if (excess(ratio, critical) > 0).any():
+            continue
+        full = excess(ratio, slice(None))
+        if not (full > 0).any():
+            return float(ratio)
+        critical.append(int(np.argmax(full)))
+    return None
+
+
+def format_table(results: Sequence[JointResult]) -> str:
+    """Render the summary table, one row per joint (efforts link side, motor side in N·m, rpm).
+
+    Args:
+        results: the per-joint results.
+
+    Returns:
+        The table text, ending with a newline.
+    """
+    head = (
+        f"{'joint':<8} {'unit':<4} {'peak|τ|':>9} {'RMS τ':>9} {'limit':>9} {'motor':<8} "
+        f"{'ratio':>7} {'peak τm':>8} {'peak ω':>7} {'τm@worst':>8} {'ω@worst':>7} "
+        f"{'avail':>7} {'margin':>7} {'verdict':<11} {'min ratio':>9}"
+    )
+    units = (
+        f"{'':<8} {'':<4} {'':>9} {'':>9} {'':>9} {'':<8} {'':>7} {'[N·m]':>8} {'[rpm]':>7} "
+        f"{'[N·m]':>8} {'[rpm]':>7} {'[N·m]':>7} {'[%]':>7}"
+    )
+    lines = [head, units.rstrip()]
+    for r in results:
+        row = f"{r.joint:<8} {'N' if r.linear else 'N·m':<4} {r.peak_effort:>9.4g} "
+        row += f"{r.rms_effort:>9.4g} {r.effort_limit:>9.4g} "
+        if r.drive is None:
+            lines.append(
+                row + f"{'-':<8} {'':>7} {'':>8} {'':>7} {'':>8} {'':>7} {'':>7} "
+                f"{'':>7} {r.verdict:<11}"
+            )
+            continue
+        d = r.drive
+        ratio = f"{d.lead * 1000:g}mm" if d.linear else f"{d.ratio:g}"
+        margin = f"{100 * r.margin:.1f}" if math.isfinite(r.margin) else "-inf"
+        best = "-" if not d.geared else ("none" if r.min_ratio is None else f"{r.min_ratio:.3g}")
+        row += (
+            f"{d.motor.name:<8} {ratio:>7} {r.peak_motor_torque:>8.4g} "
+            f"{r.peak_motor_speed / RPM:>7.1f} {r.worst_motor_torque:>8.4g} "
+            f"{r.worst_motor_speed / RPM:>7.1f} {r.worst_available:>7.4g} {margin:>7} "
+            f"{r.verdict:<11} {best:>9}"
+        )
+        lines.append(row)
+    return "\n".join(lines) + "\n"

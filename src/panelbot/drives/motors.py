@@ -1,0 +1,253 @@
+"""Actuator data: motors, transmissions and torque–speed curves from a TOML file.
+
+The file (see ``panelbot/data/motors.toml``, the bundled default) has two tables:
+
+``[motors.NAME]``
+    ``holding_torque_Nm``, ``rotor_inertia_kgm2``, ``speed_rpm`` (list, from 0, strictly
+    increasing) and ``pullout_torque_Nm`` (same length, ≥ 0); optional ``description``.
+``[joints.JOINT]``
+    ``motor`` (a NAME), ``transmission`` = ``"gear"`` (``ratio``, ``efficiency``),
+    ``"direct"`` (ratio 1, efficiency 1 unless given) or ``"screw"`` (``lead_m`` [m of
+    travel per motor revolution], ``efficiency``; for prismatic joints).
+
+Inside, everything is SI: a transmission ratio ``r`` maps joint rate to motor rate,
+ω_motor = r·q̇, with ``r`` [rad/rad] for gears and r = 2π/lead [rad/m] for screws, so the
+same formulas serve rotary and linear joints. Malformed files raise one
+:class:`~panelbot.exceptions.InputError` line naming the file and the key.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from panelbot.exceptions import InputError
+from panelbot.files import read_text_file
+
+RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm
+_MOTOR_KEYS = {
+    "description",
+    "holding_torque_Nm",
+    "rotor_inertia_kgm2",
+    "speed_rpm",
+    "pullout_torque_Nm",
+}
+_JOINT_KEYS = {"motor", "transmission", "ratio", "lead_m", "efficiency"}
+
+
+@dataclass(frozen=True)
+class Motor:
+    """A rotary motor.
+
+    Attributes:
+        name: key in the motors file.
+        holding_torque: standstill torque [N·m].
+        rotor_inertia: rotor inertia about its axis [kg·m²].
+        curve_speed: speeds of the pull-out curve [rad/s], strictly increasing from 0.
+        curve_torque: pull-out torque at those speeds [N·m].
+        description: free text.
+    """
+
+    name: str
+    holding_torque: float
+    rotor_inertia: float
+    curve_speed: np.ndarray
+    curve_torque: np.ndarray
+    description: str = ""
+
+    def available_torque(self, speed: np.ndarray) -> np.ndarray:
+        """Interpolate the pull-out curve; zero beyond its last speed.
+
+        Args:
+            speed: motor speed [rad/s], any shape; the sign is ignored.
+
+        Returns:
+            Available torque [N·m], the shape of ``speed``.
+        """
+        return np.interp(np.abs(speed), self.curve_speed, self.curve_torque, right=0.0)
+
+
+@dataclass(frozen=True)
+class Drive:
+    """A joint's actuator: a motor behind a transmission.
+
+    Attributes:
+        joint: joint name.
+        motor: the motor.
+        transmission: ``"gear"``, ``"direct"`` or ``"screw"``.
+        ratio: motor rate per joint rate, [rad/rad] or, for screws, 2π/lead [rad/m].
+        efficiency: transmission efficiency in (0, 1].
+        lead: screw lead [m/rev], or None for rotary transmissions.
+    """
+
+    joint: str
+    motor: Motor
+    transmission: str
+    ratio: float
+    efficiency: float
+    lead: float | None = None
+
+    @property
+    def linear(self) -> bool:
+        """True for a screw-driven (prismatic) joint."""
+        return self.transmission == "screw"
+
+    @property
+    def geared(self) -> bool:
+        """True when the ratio is a design choice worth searching (gears only)."""
+        return self.transmission == "gear"
+
+    @property
+    def armature(self) -> float:
+        """Reflected rotor inertia J·r² [kg·m² for rotary joints, kg for screws]."""
+        return self.motor.rotor_inertia * self.ratio**2
+
+    def with_ratio(self, ratio: float) -> Drive:
+        """Return the same drive with another gear ratio [rad/rad]."""
+        return Drive(self.joint, self.motor, self.transmission, ratio, self.efficiency)
+
+
+def bundled_motors_path() -> Path:
+    """Return the path of the bundled default ``motors.toml``."""
+    return Path(str(resources.files("panelbot") / "data" / "motors.toml"))
+
+
+def load_motors(path: str | Path | None = None) -> dict[str, Drive]:
+    """Read and validate a motors file.
+
+    Args:
+        path: TOML file; None for the bundled default.
+
+    Returns:
+        Mapping joint name -> :class:`Drive`, in file order.
+
+    Raises:
+        InputError: unreadable file, invalid TOML, unknown/missing keys or bad values.
+    """
+    path = bundled_motors_path() if path is None else Path(path)
+    text = read_text_file(path)
+    if not text.strip():
+        raise InputError(f"{path}: the file is empty")
+    try:
+        document = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"{path}: invalid TOML: {error}") from None
+    return parse_motors(document, str(path))
+
+
+def parse_motors(document: dict, source: str = "<motors>") -> dict[str, Drive]:
+    """Validate a parsed motors document (see the module docstring for the schema).
+
+    Args:
+        document: the TOML document as a dict.
+        source: file name used in messages.
+
+    Returns:
+        Mapping joint name -> :class:`Drive`.
+    """
+
+    def fail(key: str, message: str) -> None:
+        raise InputError(f"{source}: {key}: {message}")
+
+    unknown = sorted(set(document) - {"motors", "joints"})
+    if unknown:
+        fail(unknown[0], "unknown table (expected [motors.NAME] and [joints.JOINT])")
+    for table in ("motors", "joints"):
+        if not isinstance(document.get(table), dict) or not document[table]:
+            fail(table, f"missing or empty table [{table}.…]")
+    motors = {name: _motor(name, entry, fail) for name, entry in document["motors"].items()}
+    drives = {}
+    for joint, entry in document["joints"].items():
+        drives[joint] = _drive(joint, entry, motors, fail)
+    return drives
+
+
+def _is_real(value: object) -> bool:
+    """Tell whether a TOML value is an integer or a float (TOML booleans are not numbers)."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _number(entry: dict, key: str, where: str, fail, low: float = 0.0, high=math.inf) -> float:
+    value = entry.get(key)
+    if not _is_real(value):
+        fail(f"{where}.{key}", f"must be a number, got {value!r}")
+    if not (low < value <= high) or not math.isfinite(value):
+        bounds = f"in ({low:g}, {high:g}]" if math.isfinite(high) else f"> {low:g}"
+        fail(f"{where}.{key}", f"must be {bounds}, got {value!r}")
+    return float(value)
+
+
+def _check_keys(entry: object, allowed: set[str], where: str, fail) -> None:
+    if not isinstance(entry, dict):
+        fail(where, "must be a table")
+    extra = sorted(set(entry) - allowed)
+    if extra:
+        fail(f"{where}.{extra[0]}", f"unknown key (allowed: {', '.join(sorted(allowed))})")
+
+
+def _motor(name: str, entry: dict, fail) -> Motor:
+    where = f"motors.{name}"
+    _check_keys(entry, _MOTOR_KEYS, where, fail)
+    for key in sorted(_MOTOR_KEYS - {"description"}):
+        if key not in entry:
+            fail(f"{where}.{key}", "missing")
+    holding = _number(entry, "holding_torque_Nm", where, fail)
+    inertia = entry["rotor_inertia_kgm2"]
+    if not _is_real(inertia) or not inertia >= 0:
+        fail(f"{where}.rotor_inertia_kgm2", f"must be a number >= 0, got {inertia!r}")
+    speed, torque = entry["speed_rpm"], entry["pullout_torque_Nm"]
+    for key, values in (("speed_rpm", speed), ("pullout_torque_Nm", torque)):
+        if not isinstance(values, list) or len(values) < 2:
+            fail(f"{where}.{key}", "must be a list of at least two numbers")
+        for value in values:
+            if not _is_real(value):
+                fail(f"{where}.{key}", f"must hold numbers only, got {value!r}")
+            if not math.isfinite(value) or value < 0:
+                fail(f"{where}.{key}", f"must hold finite numbers >= 0, got {value!r}")
+    if len(speed) != len(torque):
+        message = f"has {len(torque)} values but speed_rpm has {len(speed)}"
+        fail(f"{where}.pullout_torque_Nm", message)
+    if speed[0] != 0 or any(b <= a for a, b in zip(speed, speed[1:], strict=False)):
+        fail(f"{where}.speed_rpm", "must start at 0 and increase strictly")
+    return Motor(
+        name=name,
+        holding_torque=holding,
+        rotor_inertia=float(inertia),
+        curve_speed=np.asarray(speed, dtype=float) * RPM,
+        curve_torque=np.asarray(torque, dtype=float),
+        description=str(entry.get("description", "")),
+    )
+
+
+def _drive(joint: str, entry: dict, motors: dict[str, Motor], fail) -> Drive:
+    where = f"joints.{joint}"
+    _check_keys(entry, _JOINT_KEYS, where, fail)
+    motor = entry.get("motor")
+    if motor not in motors:
+        known = ", ".join(motors)
+        fail(f"{where}.motor", f"unknown motor {motor!r} (defined: {known})")
+    kind = entry.get("transmission", "gear" if "ratio" in entry else "direct")
+    if kind not in ("gear", "direct", "screw"):
+        fail(f"{where}.transmission", f"must be gear, direct or screw, got {kind!r}")
+    allowed = {"gear": {"ratio"}, "direct": set(), "screw": {"lead_m"}}[kind]
+    for key in ("ratio", "lead_m"):
+        if key in entry and key not in allowed:
+            fail(f"{where}.{key}", f"not used by transmission = {kind!r}")
+    efficiency = (
+        _number(entry, "efficiency", where, fail, high=1.0) if "efficiency" in entry else 1.0
+    )
+    if kind == "gear":
+        if "ratio" not in entry:
+            fail(f"{where}.ratio", "missing (required by transmission = 'gear')")
+        return Drive(joint, motors[motor], kind, _number(entry, "ratio", where, fail), efficiency)
+    if kind == "screw":
+        if "lead_m" not in entry:
+            fail(f"{where}.lead_m", "missing (required by transmission = 'screw')")
+        lead = _number(entry, "lead_m", where, fail)
+        return Drive(joint, motors[motor], kind, 2.0 * math.pi / lead, efficiency, lead)
+    return Drive(joint, motors[motor], kind, 1.0, efficiency)

@@ -1,0 +1,227 @@
+"""The library path of ``panelbot-torques``: model, link- and motor-side efforts, singularity.
+
+The CLI (:mod:`panelbot.cli.torques`) parses and prints; the work is here:
+
+* :func:`load_model` loads the robot with a point-mass payload at ``tool0``;
+  :func:`attach_drives` keeps the motors that fit its joints and sets ``robot.armature``
+  from their reflected rotor inertia;
+* :func:`joint_rates` takes q̇, q̈ from the trajectory file or derives them from positions;
+* :func:`inverse_dynamics` runs the numpy (panelbot's RNEA) or the Pinocchio backend with
+  the armature; :func:`link_efforts` removes the rotor's share (the link-side effort) and
+  :func:`check_joints` adds it back once on the motor side (:mod:`panelbot.drives.motor_check`);
+* :func:`singular_samples` counts near-singular samples of the tool0 Jacobian.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from panelbot.drives.motor_check import JointResult, check_joint
+from panelbot.drives.motors import Drive
+from panelbot.exceptions import InputError
+from panelbot.singularity.along import near_singular_along
+from panelbot.trajectory.derivatives import STENCIL, derive
+
+#: σmin of the tool0 world Jacobian (6 x nv; linear rows in m/rad) that counts as singular.
+DEFAULT_SINGULAR_TOL = 1e-3
+_CHUNK = 65536  # samples per inverse-dynamics call: bounded memory, cache-friendly
+
+
+def load_model(path: str | None, payload: float):
+    """Load the robot, with a point-mass payload [kg] at ``tool0``.
+
+    A xacro file declaring a ``payload`` argument (the bundled arm) gets it as that
+    argument; otherwise a fixed child link of that mass is added to the URDF text at tool0.
+
+    Args:
+        path: URDF or xacro file, or None for the bundled arm.
+        payload: the point mass [kg], >= 0.
+
+    Returns:
+        The :class:`~panelbot.model.robot.Robot`.
+
+    Raises:
+        InputError: a payload on a model without a ``tool0`` link.
+    """
+    from panelbot.model.loading import bundled_xacro_path, declared_xacro_args, load_robot
+
+    if payload == 0:
+        return load_robot(path)
+    source = bundled_xacro_path() if path is None else Path(path)
+    if source.suffix == ".xacro" and "payload" in declared_xacro_args(source):
+        return load_robot(path, payload=payload)
+    from panelbot.model.loading import urdf_text_for
+    from panelbot.model.robot import Robot
+    from panelbot.model.urdf import parse_urdf
+
+    text = urdf_text_for(path)
+    # the parsed tree, not the text: a link may be written with other quotes or spacing
+    if parse_urdf(text).find("link[@name='tool0']") is None:
+        raise InputError(f"{source}: --payload needs a link named tool0 in the model")
+    extra = (
+        f'<link name="panelbot_payload"><inertial><mass value="{payload!r}"/>'
+        '<inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>'
+        '<joint name="panelbot_payload_joint" type="fixed"><parent link="tool0"/>'
+        '<child link="panelbot_payload"/></joint></robot>'
+    )
+    head, _, tail = text.rpartition("</robot>")
+    return Robot.from_urdf_string(head + extra + tail, source=str(source))
+
+
+def attach_drives(robot, drives: dict[str, Drive], explicit: bool, source: str) -> dict:
+    """Keep the drives that fit the robot's joints and set ``robot.armature`` from them.
+
+    Args:
+        robot: the :class:`~panelbot.model.robot.Robot`; its ``armature`` is replaced.
+        drives: joint name -> drive, as read by :func:`~panelbot.drives.motors.load_motors`.
+        explicit: the motors file was given by the user: a misfit is an error, not skipped.
+        source: the motors file's name for error messages.
+
+    Returns:
+        Joint name -> drive, for the joints that have a fitting one.
+
+    Raises:
+        InputError: with ``explicit``, a drive names no joint or does not fit its type.
+    """
+    chosen = {}
+    for joint, drive in drives.items():
+        problem = None
+        if joint not in robot.joint_names:
+            problem = f"no joint {joint!r} in the model (joints: {', '.join(robot.joint_names)})"
+        else:
+            prismatic = robot.joint_types[robot.joint_names.index(joint)] == "prismatic"
+            if prismatic != drive.linear:
+                kind = "prismatic" if prismatic else "revolute"
+                problem = f"transmission {drive.transmission!r} does not fit a {kind} joint"
+        if problem and explicit:
+            raise InputError(f"{source}: joints.{joint}: {problem}")
+        if not problem:
+            chosen[joint] = drive
+    robot.armature = np.array(
+        [chosen[n].armature if n in chosen else 0.0 for n in robot.joint_names]
+    )
+    return chosen
+
+
+def joint_rates(trajectory) -> tuple[np.ndarray, np.ndarray, str]:
+    """Joint rates of a trajectory: from its file, or derived from its positions.
+
+    Args:
+        trajectory: a :class:`~panelbot.trajectory.csv_io.Trajectory` in SI units.
+
+    Returns:
+        ``(qd [m/s or rad/s], qdd [m/s² or rad/s²], how)``, each (n, nv), and a phrase
+        saying where they came from.
+
+    Raises:
+        InputError: no rate columns and fewer samples than the derivative stencil needs.
+    """
+    if trajectory.qd is not None:
+        return trajectory.qd, trajectory.qdd, "q̇, q̈ from the file"
+    if trajectory.t.shape[0] < STENCIL:
+        raise InputError(
+            f"{trajectory.source}: {trajectory.t.shape[0]} samples; deriving velocities and "
+            f"accelerations from positions needs at least {STENCIL} (or give qd and qdd columns)"
+        )
+    qd, qdd = derive(trajectory.t, trajectory.q)
+    return qd, qdd, f"q̇, q̈ derived ({STENCIL}-point Lagrange stencil)"
+
+
+def inverse_dynamics(robot, q, qd, qdd, gravity: np.ndarray, backend: str) -> np.ndarray:
+    """Joint efforts including ``robot.armature``, in chunks [N or N·m], shape (n, nv).
+
+    Args:
+        robot: the :class:`~panelbot.model.robot.Robot`.
+        q: positions [m or rad], shape (n, nq).
+        qd: rates [m/s or rad/s], shape (n, nv).
+        qdd: accelerations [m/s² or rad/s²], shape (n, nv).
+        gravity: gravity in world axes [m/s²], shape (3,).
+        backend: ``"numpy"`` (panelbot's RNEA) or ``"pinocchio"`` (pinocchio.rnea per sample).
+    """
+    if backend == "numpy":
+        return _numpy_rnea(robot, q, qd, qdd, gravity, robot.armature)
+    tau = np.empty_like(qd)
+    import pinocchio as pin
+
+    model = robot.to_pinocchio()
+    model.gravity.linear = gravity
+    data = model.createData()
+    configuration = robot.pinocchio_configuration(q)
+    for k in range(q.shape[0]):
+        tau[k] = pin.rnea(model, data, configuration[k], qd[k], qdd[k])
+    return tau
+
+
+def link_efforts(robot, q, qd, qdd, gravity: np.ndarray, backend: str) -> np.ndarray:
+    """Link-side efforts: inverse dynamics without the rotor's share [N or N·m], (n, nv).
+
+    Arguments as :func:`inverse_dynamics`; the rotor inertia belongs to the motor side only
+    (:func:`check_joints`): the numpy backend runs without it, Pinocchio's result has
+    ``robot.armature · q̈`` subtracted. Returned joint-major in memory (a transposed view of
+    (nv, n)), so each joint's column is contiguous for the per-joint checks.
+    """
+    if backend == "numpy":
+        return _numpy_rnea(robot, q, qd, qdd, gravity, np.zeros(robot.nv))
+    tau = inverse_dynamics(robot, q, qd, qdd, gravity, backend)
+    tau -= robot.armature * qdd
+    return tau
+
+
+def _numpy_rnea(robot, q, qd, qdd, gravity, armature) -> np.ndarray:
+    """Run panelbot's RNEA in chunks into one joint-major result; return its (n, nv) view."""
+    from panelbot.core.dynamics import rnea
+
+    n = q.shape[0]
+    tau = np.empty((robot.nv, n))
+    for start in range(0, n, _CHUNK):
+        rows = slice(start, start + _CHUNK)
+        tau[:, rows] = rnea(robot.model, q[rows], qd[rows], qdd[rows], gravity, armature).T
+    return tau.T
+
+
+def check_joints(robot, tau, qd, qdd, drives: dict[str, Drive]) -> list[JointResult]:
+    """Check every joint: URDF effort and velocity limits, and its motor (motor side).
+
+    Args:
+        robot: the :class:`~panelbot.model.robot.Robot`.
+        tau: link-side efforts [N or N·m], shape (n, nv).
+        qd: rates [m/s or rad/s], shape (n, nv).
+        qdd: accelerations [m/s² or rad/s²], shape (n, nv).
+        drives: joint name -> drive (:func:`attach_drives`); joints without one get no
+            motor check.
+
+    Returns:
+        One :class:`~panelbot.drives.motor_check.JointResult` per joint, in joint order.
+    """
+    return [
+        check_joint(
+            name,
+            tau[:, i],
+            qd[:, i],
+            qdd[:, i],
+            drives.get(name),
+            linear=robot.joint_types[i] == "prismatic",
+            effort_limit=robot.effort_limit[i],
+            velocity_limit=robot.velocity_limit[i],
+        )
+        for i, name in enumerate(robot.joint_names)
+    ]
+
+
+def singular_samples(robot, q: np.ndarray, tol: float):
+    """Count samples whose tool0 world Jacobian has σmin < ``tol`` (0 disables the check).
+
+    σmin is σ_rank against the generic rank of the full rows (σ₆ for a six-joint arm), as
+    everywhere in :mod:`panelbot.singularity.measures`; the flags are
+    :func:`~panelbot.singularity.along.near_singular_along`'s (an LDLᵀ test, no SVD).
+
+    Returns:
+        ``(count, first index, tol)``, or None when disabled or the model has no ``tool0``.
+    """
+    if tol == 0 or "tool0" not in robot.frame_names:
+        return None
+    flags = near_singular_along(robot, q, tol, rows="full", frame="tool0")
+    hits = np.flatnonzero(flags)
+    return hits.size, int(hits[0]) if hits.size else -1, tol

@@ -1,0 +1,1 @@
+"""panelbot.ik.solver."""

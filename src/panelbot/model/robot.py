@@ -1,0 +1,273 @@
+"""The :class:`Robot` object: a URDF model with batched kinematics and dynamics.
+
+Every method takes arrays of shape ``(..., nq)`` (one sample or many) and returns the same
+leading shape; the columns of q are ``robot.joint_names``, Pinocchio's order for the same URDF.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from panelbot.core import dynamics as dynamics
+from panelbot.core import kinematics as kinematics
+from panelbot.core.multibody import Frame, MultibodyModel
+from panelbot.exceptions import InputError, ModelError
+from panelbot.model.build import parse_urdf
+from panelbot.physics import DEFAULT_GRAVITY
+
+#: Standard gravity in world axes [m/s²], z up.
+
+
+class Robot:
+    """A fixed-base robot (serial chain or tree) built from URDF text.
+
+    Attributes:
+        model: the parsed :class:`~panelbot.core.multibody.MultibodyModel`.
+        urdf_text: the expanded URDF text the model was built from.
+        source: where the text came from (a path, or "<string>").
+        armature: reflected rotor inertia per joint, (nv,) [kg or kg·m²].
+    """
+
+    def __init__(self, model: MultibodyModel, urdf_text: str, source: str, armature=None):
+        self.model = model
+        self.urdf_text = urdf_text
+        self.source = source
+        self.armature = np.zeros(model.nv) if armature is None else self._armature_array(armature)
+
+    @classmethod
+    def from_urdf_string(
+        cls, urdf_text: str, source: str = "<string>", armature=None, mimic: str = "refuse"
+    ) -> Robot:
+        """Build a robot from URDF text (xacro already expanded).
+
+        Args:
+            urdf_text: the URDF XML.
+            source: where the text came from, for error messages.
+            armature: reflected rotor inertia [kg or kg·m²]: a scalar, a sequence of nv values
+                or a mapping joint name -> value (missing joints get 0).
+            mimic: "refuse" or "independent", see :func:`panelbot.model.build.parse_urdf`.
+
+        Returns:
+            The robot.
+
+        Raises:
+            ModelError: the URDF cannot be modelled (see :func:`parse_urdf`) or the armature
+                does not fit it.
+        """
+        return cls(parse_urdf(urdf_text, source, mimic=mimic), urdf_text, source, armature)
+
+    def _armature_array(self, armature) -> np.ndarray:
+        if isinstance(armature, Mapping):
+            unknown = sorted(set(armature) - set(self.joint_names))
+            if unknown:
+                raise ModelError(f"{self.source}: armature given for unknown joints {unknown}")
+            values = np.array([float(armature.get(name, 0.0)) for name in self.joint_names])
+        else:
+            values = np.asarray(armature, dtype=float)
+            if values.ndim == 0:
+                values = np.full(self.nv, float(values))
+        if values.shape != (self.nv,) or not np.all(np.isfinite(values)) or np.any(values < 0):
+            raise ModelError(f"{self.source}: armature must be {self.nv} finite values >= 0")
+        return values
+
+    # -- description ------------------------------------------------------------------------
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of the q columns, Pinocchio's order."""
+        return list(self.model.joint_names)
+
+    @property
+    def joint_types(self) -> list[str]:
+        """Joint type per q column: "prismatic", "revolute" or "continuous"."""
+        return list(self.model.joint_types)
+
+    @property
+    def nq(self) -> int:
+        """Number of position coordinates (continuous joints are plain angles)."""
+        return self.model.nv
+
+    @property
+    def nv(self) -> int:
+        """Number of velocity coordinates, equal to nq."""
+        return self.model.nv
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower position limits [m or rad], (nq,), -inf if none."""
+        return self.model.lower.copy()
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper position limits [m or rad], (nq,), +inf if none."""
+        return self.model.upper.copy()
+
+    @property
+    def velocity_limit(self) -> np.ndarray:
+        """Velocity limits [m/s or rad/s], (nv,), inf if none."""
+        return self.model.velocity_limit.copy()
+
+    @property
+    def effort_limit(self) -> np.ndarray:
+        """Effort limits [N or N·m], (nv,), inf if none."""
+        return self.model.effort_limit.copy()
+
+    @property
+    def frame_names(self) -> list[str]:
+        """Every link name and joint name, usable as ``frame=``."""
+        return list(self.model.frames)
+
+    # -- helpers ----------------------------------------------------------------------------
+    def _frame(self, name: str) -> Frame:
+        try:
+            return self.model.frames[name]
+        except KeyError:
+            raise InputError(
+                f"unknown frame {name!r}; frames of {self.model.name!r}: "
+                + ", ".join(self.model.frames)
+            ) from None
+
+    def _columns(self, name: str, x) -> np.ndarray:
+        """``x`` as a float array, checked to have shape (..., nv)."""
+        arr = np.asarray(x, dtype=float)
+        if arr.ndim == 0 or arr.shape[-1] != self.nv:
+            raise InputError(f"{name} must have shape (..., {self.nv}), got {arr.shape}")
+        return arr
+
+    def _batch(self, name: str, x) -> tuple[np.ndarray, tuple]:
+        """``x`` flattened to (N, nv), and its leading shape."""
+        arr = self._columns(name, x)
+        return arr.reshape(-1, self.nv), arr.shape[:-1]
+
+    def _gravity(self, gravity) -> np.ndarray:
+        g = np.asarray(gravity, dtype=float)
+        if g.shape != (3,):
+            raise InputError(f"gravity must be a 3-vector [m/s²], got shape {g.shape}")
+        return g
+
+    # -- kinematics -------------------------------------------------------------------------
+    def fk(self, q, frame: str = "tool0") -> np.ndarray:
+        """Pose of a frame in the world (root link) frame.
+
+        Args:
+            q: joint positions [m or rad], shape (..., nq).
+            frame: a name from :attr:`frame_names`.
+
+        Returns:
+            ``world_T_frame``, shape (..., 4, 4) [m].
+        """
+        f = self._frame(frame)
+        q2, lead = self._batch("q", q)
+        return kinematics.forward_kinematics(self.model, q2, f).reshape(*lead, 4, 4)
+
+    def jacobian(self, q, frame: str = "tool0", reference: str = "world") -> np.ndarray:
+        """Geometric Jacobian of a frame, rows [linear; angular].
+
+        Args:
+            q: joint positions [m or rad], shape (..., nq).
+            frame: a name from :attr:`frame_names`.
+            reference: "world" (frame origin, world axes; Pinocchio's LOCAL_WORLD_ALIGNED) or
+                "local" (frame origin and axes; Pinocchio's LOCAL).
+
+        Returns:
+            ``J``, shape (..., 6, nv), mapping q̇ to the frame twist [m/s; rad/s].
+        """
+        f = self._frame(frame)
+        q2, lead = self._batch("q", q)
+        jac = kinematics.frame_jacobian(self.model, q2, f, reference)
+        return jac.reshape(*lead, 6, self.nv)
+
+    # -- dynamics ---------------------------------------------------------------------------
+    def rnea(self, q, qd, qdd, gravity=DEFAULT_GRAVITY, f_ext=None) -> np.ndarray:
+        """Inverse dynamics ``τ = M q̈ + C q̇ + g − Σ J_worldᵀ f`` (armature included).
+
+        Args:
+            q: joint positions [m or rad], shape (..., nq).
+            qd: joint velocities [m/s or rad/s], shape (..., nv).
+            qdd: joint accelerations [m/s² or rad/s²], shape (..., nv).
+            gravity: gravity acceleration in world axes, (3,) [m/s²].
+            f_ext: optional mapping frame name -> wrench (..., 6): force [N] then moment [N·m]
+                applied *to* the robot at the frame origin, world-aligned axes.
+
+        Returns:
+            Joint efforts: forces [N] for prismatic joints, torques [N·m] otherwise, (..., nv).
+        """
+        names = ("q", "qd", "qdd")
+        arrays = [self._columns(name, x) for name, x in zip(names, (q, qd, qdd), strict=True)]
+        try:
+            full = np.broadcast_shapes(*(arr.shape for arr in arrays))
+        except ValueError:
+            raise InputError("q, qd and qdd batch shapes do not broadcast") from None
+        shape = full[:-1]
+        q2, qd2, qdd2 = (np.broadcast_to(arr, full).reshape(-1, self.nv) for arr in arrays)
+        wrenches = []
+        for name, wrench in (f_ext or {}).items():
+            w = np.asarray(wrench, dtype=float)
+            if w.shape[-1:] != (6,):
+                raise InputError(f"f_ext[{name!r}] must have shape (..., 6), got {w.shape}")
+            try:
+                w = np.broadcast_to(w, (*shape, 6)).reshape(-1, 6)
+            except ValueError:
+                raise InputError(
+                    f"f_ext[{name!r}] batch shape {w.shape[:-1]} does not broadcast to {shape}"
+                ) from None
+            wrenches.append((self._frame(name), w))
+        tau = dynamics.rnea(
+            self.model, q2, qd2, qdd2, self._gravity(gravity), self.armature, wrenches
+        )
+        return tau.reshape(*shape, self.nv)
+
+    def gravity_torques(self, q, gravity=DEFAULT_GRAVITY) -> np.ndarray:
+        """Efforts that hold the robot still against gravity, ``rnea(q, 0, 0)``.
+
+        Args:
+            q: joint positions [m or rad], shape (..., nq).
+            gravity: gravity acceleration in world axes, (3,) [m/s²].
+
+        Returns:
+            Joint efforts [N or N·m], shape (..., nv).
+        """
+        q2, lead = self._batch("q", q)
+        zero = np.zeros_like(q2)
+        tau = dynamics.rnea(self.model, q2, zero, zero, self._gravity(gravity), self.armature)
+        return tau.reshape(*lead, self.nv)
+
+    def mass_matrix(self, q) -> np.ndarray:
+        """Joint-space inertia matrix, armature included.
+
+        Args:
+            q: joint positions [m or rad], shape (..., nq).
+
+        Returns:
+            ``M(q)``, symmetric positive definite, shape (..., nv, nv) [kg, kg·m, kg·m²].
+        """
+        q2, lead = self._batch("q", q)
+        return dynamics.mass_matrix(self.model, q2, self.armature).reshape(*lead, self.nv, self.nv)
+
+    # -- Pinocchio bridge -------------------------------------------------------------------
+    def to_pinocchio(self):
+        """Pinocchio model of the same URDF text, with ``model.armature`` set.
+
+        Continuous joints have two coordinates (cos, sin) there; convert q with
+        :meth:`pinocchio_configuration`.
+        """
+        import pinocchio as pin
+
+        model = pin.buildModelFromXML(self.urdf_text)
+        names = list(model.names)[1:]
+        if names != self.joint_names:
+            raise ModelError(f"{self.source}: Pinocchio joint order {names} != {self.joint_names}")
+        model.armature = self.armature.copy()
+        return model
+
+    def pinocchio_configuration(self, q) -> np.ndarray:
+        """Map q (..., nq) to Pinocchio's configuration: continuous angle θ -> (cos θ, sin θ)."""
+        q2 = np.asarray(q, dtype=float)
+        parts = []
+        for i, kind in enumerate(self.joint_types):
+            if kind == "continuous":
+                parts += [np.cos(q2[..., i]), np.sin(q2[..., i])]
+            else:
+                parts.append(q2[..., i])
+        return np.stack(parts, axis=-1)

@@ -1,0 +1,209 @@
+"""The TOML task format of ``panelbot-trajectory``: via points, durations and sampling.
+
+Example::
+
+    [task]
+    dt = 0.02                 # sample period [s] (or: samples = 500)
+    rule = "min-jerk"         # via velocities: "min-jerk" (default) or "heuristic"
+    angle_unit = "rad"        # of q and rpy below: "rad" (default) or "deg"
+    line_step = 0.002         # largest tool step on a straight line [m]
+
+    [[via]]                   # joint values, in robot.joint_names order [m, rad]
+    q = [0.2, 0.5, 1.2, -1.7, -1.5708, 0.0]
+
+    [[via]]                   # a tool target in base_link, 5-DoF (free about the approach)
+    position = [0.70, 0.0, 0.25]   # [m]
+    approach = [0.0, 0.0, -1.0]    # tool x axis, any length
+    duration = 2.0                 # [s] from the previous via
+    stop = true                    # at rest here (default false; first and last always)
+
+    [[via]]
+    position = [0.70, 0.0, 0.23]
+    rpy = [0.0, 1.5708, 0.0]       # full pose: world_R_tool = Rz(y) Ry(p) Rx(r)
+    duration = 1.0
+    line = true                    # straight tool line from the previous via
+
+Every error is one :class:`~panelbot.exceptions.InputError` line naming the file, the key
+(``via[2].duration``) and the problem.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from panelbot.exceptions import InputError
+from panelbot.files import read_text_file
+from panelbot.trajectory.cartesian import Via
+from panelbot.trajectory.quintic import RULES
+
+TASK_KEYS = {"name", "dt", "samples", "rule", "angle_unit", "line_step", "frame", "description"}
+VIA_KEYS = {"q", "position", "approach", "rpy", "duration", "stop", "line", "label"}
+
+
+@dataclass(frozen=True)
+class Task:
+    """A parsed task: via points (SI, radians) and sampling settings."""
+
+    source: str
+    vias: list[Via]
+    dt: float | None = None
+    samples: int | None = None
+    rule: str = "min-jerk"
+    line_step: float = 0.002
+    frame: str = "tool0"
+    name: str = ""
+    extra: dict = field(default_factory=dict)
+
+
+def rpy_matrix(rpy) -> np.ndarray:
+    """``Rz(yaw) Ry(pitch) Rx(roll)`` (the URDF convention) from angles [rad], (3, 3)."""
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+class _Reader:
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, key: str, problem: str):
+        raise InputError(f"{self.source}: {key}: {problem}")
+
+    def number(self, table: dict, key: str, where: str, positive=False, default=None):
+        if key not in table:
+            if default is None:
+                self.fail(f"{where}{key}", "missing")
+            return default
+        value = table[key]
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
+            self.fail(f"{where}{key}", f"must be a finite number, got {value!r}")
+        if positive and not value > 0:
+            self.fail(f"{where}{key}", f"must be > 0, got {value!r}")
+        return float(value)
+
+    def vector(self, table: dict, key: str, where: str, length: int) -> np.ndarray:
+        value = table[key]
+        ok = isinstance(value, list) and all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            for v in value
+        )
+        if not ok or len(value) != length:
+            self.fail(f"{where}{key}", f"must be a list of {length} finite numbers, got {value!r}")
+        return np.array(value, dtype=float)
+
+    def flag(self, table: dict, key: str, where: str) -> bool:
+        value = table.get(key, False)
+        if not isinstance(value, bool):
+            self.fail(f"{where}{key}", f"must be true or false, got {value!r}")
+        return value
+
+
+def parse_task(text: str, source: str = "<string>", nq: int = 6) -> Task:
+    """Parse and validate task TOML text.
+
+    Args:
+        text: the TOML text.
+        source: file name used in messages.
+        nq: number of joints (length of every ``q``).
+
+    Returns:
+        The :class:`Task`, in SI units and radians.
+    """
+    read = _Reader(source)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"{source}: invalid TOML: {error}") from None
+    for key in sorted(set(data) - {"task", "via"}):
+        read.fail(key, "unknown top-level key (expected [task] and [[via]])")
+    task = data.get("task", {})
+    if not isinstance(task, dict):
+        read.fail("task", "must be a table [task]")
+    for key in sorted(set(task) - TASK_KEYS):
+        read.fail(f"task.{key}", f"unknown key (known: {', '.join(sorted(TASK_KEYS))})")
+    if ("dt" in task) == ("samples" in task):
+        read.fail("task", "give exactly one of dt [s] and samples")
+    dt = read.number(task, "dt", "task.", positive=True) if "dt" in task else None
+    samples = task.get("samples")
+    if "samples" in task and (
+        isinstance(samples, bool) or not isinstance(samples, int) or samples < 2
+    ):
+        read.fail("task.samples", f"must be an integer >= 2, got {samples!r}")
+    rule = task.get("rule", "min-jerk")
+    if rule not in RULES:
+        read.fail("task.rule", f"must be one of {', '.join(RULES)}, got {rule!r}")
+    unit = task.get("angle_unit", "rad")
+    if unit not in ("rad", "deg"):
+        read.fail("task.angle_unit", f"must be 'rad' or 'deg', got {unit!r}")
+    scale = math.pi / 180 if unit == "deg" else 1.0
+    line_step = read.number(task, "line_step", "task.", positive=True, default=0.002)
+    vias_in = data.get("via")
+    if not isinstance(vias_in, list) or len(vias_in) < 2:
+        read.fail("via", "need at least two [[via]] tables")
+    vias = []
+    for i, table in enumerate(vias_in):
+        where = f"via[{i}]."
+        if not isinstance(table, dict):
+            read.fail(f"via[{i}]", "must be a table ([[via]])")
+        for key in sorted(set(table) - VIA_KEYS):
+            read.fail(f"{where}{key}", f"unknown key (known: {', '.join(sorted(VIA_KEYS))})")
+        duration = read.number(table, "duration", where, positive=True, default=None if i else 0.0)
+        kwargs = {
+            "duration": duration,
+            "stop": read.flag(table, "stop", where),
+            "line": read.flag(table, "line", where),
+            "label": str(table.get("label", i)),
+        }
+        if ("q" in table) == ("position" in table):
+            read.fail(f"via[{i}]", "give exactly one of q (joints) and position (tool)")
+        if "q" in table:
+            if {"approach", "rpy"} & set(table) or kwargs["line"]:
+                read.fail(f"via[{i}]", "approach, rpy and line need a position, not q")
+            q = read.vector(table, "q", where, nq)
+            kwargs["q"] = q * np.where(np.arange(nq) == 0, 1.0, scale)  # joint 1 is the lift [m]
+        else:
+            kwargs["position"] = read.vector(table, "position", where, 3)
+            if ("approach" in table) == ("rpy" in table):
+                read.fail(f"via[{i}]", "a position needs exactly one of approach and rpy")
+            if "approach" in table:
+                approach = read.vector(table, "approach", where, 3)
+                if not np.linalg.norm(approach) > 0:
+                    read.fail(f"{where}approach", "must be a non-zero vector")
+                kwargs["approach"] = approach / np.linalg.norm(approach)
+            else:
+                kwargs["rotation"] = rpy_matrix(read.vector(table, "rpy", where, 3) * scale)
+        if i == 0 and kwargs["line"]:
+            read.fail(
+                f"{where}line", "the first via point has no previous one to draw a line from"
+            )
+        vias.append(Via(**kwargs))
+    return Task(
+        source,
+        vias,
+        dt,
+        samples,
+        rule,
+        line_step,
+        str(task.get("frame", "tool0")),
+        str(task.get("name", "")),
+    )
+
+
+def load_task(path: str | os.PathLike[str], nq: int = 6) -> Task:
+    """Read and parse a task file (see :func:`parse_task`)."""
+    return parse_task(read_text_file(path), str(path), nq)

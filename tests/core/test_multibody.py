@@ -1,0 +1,130 @@
+"""URDF -> model: joint order, merged inertias, limits and refused constructs."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from panelbot.exceptions import ModelError, PanelbotError
+from panelbot.model.build import parse_urdf
+from robots_oracle import ROBOT_NAMES, load, mimic_policy, urdf_text
+
+MASS_TOL = 1e-12
+#: Rotations built from a normalised axis: rounding of entries of order 1.
+AXIS_TOL = 1e-15
+
+
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_joint_order_masses_and_limits_match_pinocchio(name):
+    model = parse_urdf(urdf_text(name), name, mimic=mimic_policy(name))
+    pmodel = pin.buildModelFromXML(urdf_text(name))
+    assert list(model.joint_names) == list(pmodel.names)[1:]
+    assert list(model.parent + 1) == list(pmodel.parents)[1:]
+    np.testing.assert_allclose(model.mass, [i.mass for i in pmodel.inertias[1:]], atol=MASS_TOL)
+    # the body frame is the joint frame turned so z is the axis: the lever arm is unchanged
+    np.testing.assert_allclose(
+        np.linalg.norm(model.com, axis=1),
+        [np.linalg.norm(i.lever) for i in pmodel.inertias[1:]],
+        atol=MASS_TOL,
+    )
+    bounded = np.isfinite(model.lower)
+    idx_q = [pmodel.joints[j + 1].idx_q for j in range(model.nv)]
+    np.testing.assert_array_equal(model.lower[bounded], pmodel.lowerPositionLimit[idx_q][bounded])
+    np.testing.assert_array_equal(model.upper[bounded], pmodel.upperPositionLimit[idx_q][bounded])
+    np.testing.assert_array_equal(model.effort_limit, pmodel.effortLimit)
+    np.testing.assert_array_equal(model.velocity_limit, pmodel.velocityLimit)
+
+
+def test_tree_parents_and_branches():
+    robot, _, _ = load("synthetic_tree")
+    names = robot.joint_names
+    parent = dict(zip(names, robot.model.parent, strict=True))
+    assert parent["a_slide"] == -1 and parent["i_root_branch"] == -1
+    # f_branch hangs from link3, the child of fixed joint c_fix under b_turn: merged body
+    assert names[parent["f_branch"]] == "b_turn"
+    assert names[parent["d_spin"]] == "b_turn"
+
+
+ONE_JOINT = """<robot name="one"><link name="base"/>
+<link name="arm"><inertial><origin xyz="0.1 0 0" rpy="0.3 0.2 0.1"/><mass value="2"/>
+<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.3"/></inertial></link>
+<joint name="hinge" type="{type}"><parent link="base"/><child link="arm"/>
+<origin xyz="0 0 1" rpy="0.1 0.2 0.3"/><axis xyz="{axis}"/>{extra}
+<limit lower="-1" upper="1" effort="10" velocity="2"/></joint></robot>"""
+
+
+def one_joint(kind="revolute", axis="0 0 1", extra=""):
+    return ONE_JOINT.replace("{type}", kind).replace("{axis}", axis).replace("{extra}", extra)
+
+
+@pytest.mark.parametrize("kind", ["floating", "planar"])
+def test_floating_and_planar_joints_are_refused_naming_the_joint(kind):
+    with pytest.raises(ModelError, match="'hinge'.*" + kind):
+        parse_urdf(one_joint(kind))
+
+
+def test_mimic_joints_are_refused_unless_asked_for():
+    text = one_joint(extra='<mimic joint="other" multiplier="1"/>')
+    with pytest.raises(ModelError, match="'hinge' mimics"):
+        parse_urdf(text)
+    assert parse_urdf(text, mimic="independent").joint_names == ("hinge",)
+    with pytest.raises(PanelbotError):
+        parse_urdf(text, mimic="follow")
+
+
+def test_a_link_with_two_parents_is_refused_as_a_closed_loop():
+    text = one_joint().replace(
+        "</robot>",
+        '<link name="side"/><joint name="s" type="fixed"><parent link="base"/>'
+        '<child link="side"/></joint><joint name="loop" type="revolute"><parent link="side"/>'
+        '<child link="arm"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+    )
+    with pytest.raises(ModelError, match="'loop'.*second parent"):
+        parse_urdf(text)
+
+
+def test_malformed_xml_is_a_model_error():
+    with pytest.raises(ModelError, match="cannot parse"):
+        parse_urdf("<robot name='x'><link name='a'>", source="broken.urdf")
+
+
+def test_axis_is_normalised_like_pinocchio():
+    a, b = parse_urdf(one_joint(axis="0 0 1")), parse_urdf(one_joint(axis="0 0 7.5"))
+    np.testing.assert_allclose(a.parent_R_body, b.parent_R_body, atol=AXIS_TOL)
+
+
+def test_continuous_joint_has_no_position_limits():
+    model = parse_urdf(one_joint("continuous"))
+    assert model.lower[0] == -np.inf and model.upper[0] == np.inf
+    assert model.effort_limit[0] == 10.0 and model.velocity_limit[0] == 2.0
+
+
+def test_root_link_inertia_and_links_without_inertial_do_not_matter():
+    text = one_joint()
+    heavy_root = text.replace(
+        '<link name="base"/>',
+        '<link name="base"><inertial><mass value="50"/>'
+        '<inertia ixx="9" ixy="0" ixz="0" iyy="9" iyz="0" izz="9"/></inertial></link>',
+    )
+    a, b = parse_urdf(text), parse_urdf(heavy_root)
+    assert a.mass[0] == b.mass[0] == 2.0
+    massless = parse_urdf(text.replace('<mass value="2"/>', '<mass value="0"/>'))
+    assert massless.mass[0] == 0.0 and np.all(massless.com == 0.0)
+
+
+def test_fixed_children_are_merged_into_the_parent_body():
+    text = one_joint().replace(
+        "</robot>",
+        '<link name="tip"><inertial><origin xyz="0 0 0.2"/><mass value="3"/>'
+        '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>'
+        '<joint name="tip_joint" type="fixed"><parent link="arm"/><child link="tip"/>'
+        '<origin xyz="0.5 0 0"/></joint></robot>',
+    )
+    model = parse_urdf(text)
+    assert model.nv == 1 and model.mass[0] == 5.0
+    assert {"base", "arm", "tip", "hinge", "tip_joint"} <= set(model.frames)
+    assert model.frames["tip"].body == 0 and model.frames["tip_joint"].body == 0
+
+
+def test_a_robot_without_moving_joints_is_refused():
+    with pytest.raises(ModelError, match="no revolute"):
+        parse_urdf('<robot name="rock"><link name="a"/></robot>')

@@ -1,0 +1,108 @@
+import math
+
+import numpy as np
+import pytest
+
+import panelbot
+from panelbot.drives.motors import RPM, bundled_motors_path, load_motors
+from panelbot.exceptions import InputError
+
+KGF_CM = 9.80665e-2  # [N·m] per kg·cm
+REPORT_NEMA34 = 63 * KGF_CM  # report: 63 kg·cm
+REPORT_NEMA17 = 3.2 * KGF_CM  # report: 3.2 kg·cm
+MOTOR_SPEED_LIMIT = 300 * RPM  # [rad/s], the URDF velocity limits' basis
+LIMIT_RTOL = 2e-3  # the URDF rounds its limits to 3-4 digits
+
+
+def test_bundled_file_matches_report_and_urdf_limits():
+    drives = load_motors()
+    assert list(drives) == [f"joint{i}" for i in range(1, 7)]
+    assert math.isclose(drives["joint2"].motor.holding_torque, REPORT_NEMA34, rel_tol=1e-3)
+    assert math.isclose(drives["joint4"].motor.holding_torque, REPORT_NEMA17, rel_tol=1e-3)
+    assert drives["joint2"].ratio == drives["joint3"].ratio == 2.5
+    assert [drives[f"joint{i}"].transmission for i in (4, 5, 6)] == ["direct"] * 3
+    screw = drives["joint1"]
+    thrust = screw.motor.holding_torque * screw.ratio * screw.efficiency
+    assert screw.linear and math.isclose(thrust, 2 * math.pi * 0.9 * 1.26 / 0.010)
+    robot = panelbot.load_robot()
+    for i, name in enumerate(robot.joint_names):
+        drive = drives[name]
+        capacity = drive.motor.holding_torque * (drive.ratio if not drive.linear else 1)
+        if drive.linear:
+            assert robot.effort_limit[i] <= thrust  # 700 N below the ≈ 712 N the screw gives
+        else:
+            assert math.isclose(robot.effort_limit[i], capacity, rel_tol=LIMIT_RTOL)
+        expected = MOTOR_SPEED_LIMIT / drive.ratio
+        assert math.isclose(robot.velocity_limit[i], expected, rel_tol=LIMIT_RTOL)
+
+
+def test_available_torque_interpolates_and_is_zero_beyond_curve():
+    motor = load_motors()["joint2"].motor
+    speeds = motor.curve_speed
+    assert motor.available_torque(np.array([0.0]))[0] == motor.curve_torque[0]
+    middle = 0.5 * (speeds[1] + speeds[2])
+    expected = 0.5 * (motor.curve_torque[1] + motor.curve_torque[2])
+    assert math.isclose(motor.available_torque(np.array([-middle]))[0], expected)
+    assert motor.available_torque(np.array([speeds[-1] * 1.01]))[0] == 0.0
+
+
+def test_armature_is_rotor_inertia_times_ratio_squared():
+    drive = load_motors()["joint1"]
+    assert math.isclose(drive.armature, drive.motor.rotor_inertia * (2 * math.pi / 0.010) ** 2)
+
+
+MOTOR = """
+[motors.m]
+holding_torque_Nm = 1.0
+rotor_inertia_kgm2 = 1e-5
+speed_rpm = [0, 600]
+pullout_torque_Nm = [0.9, 0.3]
+"""
+
+
+def write(tmp_path, text):
+    path = tmp_path / "motors.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_small_file(tmp_path):
+    text = MOTOR + '[joints.a]\nmotor = "m"\nratio = 3\nefficiency = 0.8\n'
+    drive = load_motors(write(tmp_path, text))["a"]
+    assert drive.transmission == "gear" and drive.ratio == 3 and drive.efficiency == 0.8
+    assert drive.motor.curve_speed[-1] == pytest.approx(600 * RPM)
+
+
+BAD = [
+    ("", "the file is empty"),
+    ("[motors\n", "invalid TOML"),
+    (MOTOR, "joints: missing or empty table"),
+    (MOTOR + "[extra]\n", "extra: unknown table"),
+    (MOTOR + '[joints.a]\nmotor = "x"\n', "joints.a.motor: unknown motor 'x'"),
+    (MOTOR + '[joints.a]\nmotor = "m"\nratio = -1\n', "joints.a.ratio: must be > 0"),
+    (MOTOR + '[joints.a]\nmotor = "m"\nratio = true\n', "joints.a.ratio: must be a number"),
+    (MOTOR + '[joints.a]\nmotor = "m"\nratio = 2\nefficiency = 1.2\n', "efficiency: must be in"),
+    (MOTOR + '[joints.a]\nmotor = "m"\ntransmission = "screw"\n', "joints.a.lead_m: missing"),
+    (MOTOR + '[joints.a]\nmotor = "m"\ntransmission = "direct"\nratio = 2\n', "not used by"),
+    (MOTOR + '[joints.a]\nmotor = "m"\ntransmission = "belt"\n', "must be gear, direct or"),
+    (MOTOR + '[joints.a]\nmotor = "m"\ngear = 2\n', "joints.a.gear: unknown key"),
+    (MOTOR.replace("[0, 600]", "[0, 600, 900]") + '[joints.a]\nmotor = "m"\n', "has 2 values"),
+    (MOTOR.replace("[0, 600]", "[10, 600]") + '[joints.a]\nmotor = "m"\n', "must start at 0"),
+    (MOTOR.replace("[0.9, 0.3]", "[0.9, -1]") + '[joints.a]\nmotor = "m"\n', ">= 0"),
+    (MOTOR.replace("holding_torque_Nm = 1.0\n", "") + '[joints.a]\nmotor = "m"\n', "missing"),
+]
+
+
+@pytest.mark.parametrize(("text", "message"), BAD)
+def test_malformed_files_are_one_line_errors(tmp_path, text, message):
+    path = write(tmp_path, text)
+    with pytest.raises(InputError) as error:
+        load_motors(path)
+    assert str(error.value).startswith(str(path)) and message in str(error.value)
+    assert "\n" not in str(error.value)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(InputError, match="no such file"):
+        load_motors(tmp_path / "none.toml")
+    assert bundled_motors_path().is_file()

@@ -1,0 +1,199 @@
+"""The library path of panelbot-torques: payload, drives, rates, efforts and singular samples."""
+
+import os
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cases import ARM, MOTORS
+from panelbot.drives.motors import load_motors
+from panelbot.drives.torque_job import (
+    attach_drives,
+    check_joints,
+    inverse_dynamics,
+    joint_rates,
+    link_efforts,
+    load_model,
+    singular_samples,
+)
+from panelbot.exceptions import InputError
+from panelbot.trajectory.csv_io import Trajectory
+from panelbot.trajectory.derivatives import STENCIL, quintic
+
+BACKEND_RTOL = 1e-9  # numpy RNEA vs pinocchio.rnea, as tests/test_cli_torques.py
+DERIVED_RTOL = 1e-6  # rates derived from 1 kHz positions, as tests/test_cli_torques.py
+G = 9.81  # [m/s²]
+GRAVITY = np.array([0.0, 0.0, -G])
+ROTOR_INERTIA = 1e-4  # [kg·m²], MOTORS below
+RATIO = 10.0
+
+
+@pytest.fixture
+def model(tmp_path):
+    path = tmp_path / "arm.urdf"
+    path.write_text(ARM)
+    return path
+
+
+@pytest.fixture
+def motors(tmp_path):
+    path = tmp_path / "motors.toml"
+    path.write_text(MOTORS.format(inertia=ROTOR_INERTIA, ratio=RATIO))
+    return load_motors(path)
+
+
+def motion(n=201, duration=2.0):
+    t = np.linspace(0.0, duration, n)
+    q0, q1 = np.array([0.1, -0.5]), np.array([0.3, 1.0])
+    return (t, *quintic(t, 0.0, duration, q0, q1))
+
+
+def pin_rnea(urdf_text, q, qd, qdd, armature=None):
+    pin_model = pin.buildModelFromXML(urdf_text)
+    if armature is not None:
+        pin_model.armature[:] = armature
+    data = pin_model.createData()
+    return np.array([pin.rnea(pin_model, data, *state) for state in zip(q, qd, qdd, strict=True)])
+
+
+def test_payload_is_a_point_mass_at_tool0(model):
+    bare, loaded = load_model(str(model), 0.0), load_model(str(model), 0.5)
+    q = np.array([[0.2, 0.3]])
+    lift = loaded.gravity_torques(q)[0, 0] - bare.gravity_torques(q)[0, 0]
+    assert lift == pytest.approx(0.5 * G, rel=1e-12)  # joint 1 lifts the payload vertically
+
+
+def test_payload_needs_a_tool0_link(tmp_path):
+    path = tmp_path / "no_tool.urdf"
+    path.write_text(ARM.replace('"tool0"', '"flange"'))
+    with pytest.raises(InputError, match="link named tool0"):
+        load_model(str(path), 0.5)
+
+
+def test_attach_drives_sets_reflected_armature(model, motors):
+    robot = load_model(str(model), 0.0)
+    chosen = attach_drives(robot, motors, explicit=True, source="motors.toml")
+    assert set(chosen) == {"joint1", "joint2"}
+    np.testing.assert_allclose(robot.armature, [d.armature for d in chosen.values()])
+    assert robot.armature[1] == pytest.approx(ROTOR_INERTIA * RATIO**2, rel=1e-12)
+
+
+def test_attach_drives_skips_or_rejects_a_misfit(model, motors):
+    robot = load_model(str(model), 0.0)
+    swapped = {"joint1": motors["joint2"], "joint2": motors["joint2"]}  # gear on the lift
+    assert set(attach_drives(robot, swapped, explicit=False, source="motors")) == {"joint2"}
+    assert robot.armature[0] == 0.0
+    with pytest.raises(InputError, match="joints.joint1: transmission"):
+        attach_drives(robot, swapped, explicit=True, source="motors.toml")
+
+
+def test_joint_rates_from_file_or_derived():
+    t, q, qd, qdd = motion(2001)
+    given = joint_rates(Trajectory(t, q, qd, qdd, "a.csv"))
+    assert given[0] is qd and given[1] is qdd and "from the file" in given[2]
+    derived_qd, derived_qdd, how = joint_rates(Trajectory(t, q, None, None, "a.csv"))
+    assert "derived" in how
+    assert np.abs(derived_qdd - qdd).max() <= DERIVED_RTOL * np.abs(qdd).max()
+    assert np.abs(derived_qd - qd).max() <= DERIVED_RTOL * np.abs(qd).max()
+    with pytest.raises(InputError, match=f"at least {STENCIL}"):
+        joint_rates(Trajectory(t[:2], q[:2], None, None, "a.csv"))
+
+
+@pytest.mark.parametrize("backend", ["numpy", "pinocchio"])
+def test_inverse_dynamics_includes_armature_and_link_efforts_do_not(model, motors, backend):
+    robot = load_model(str(model), 0.0)
+    attach_drives(robot, motors, explicit=True, source="motors.toml")
+    _, q, qd, qdd = motion()
+    full = inverse_dynamics(robot, q, qd, qdd, GRAVITY, backend)
+    expected = pin_rnea(ARM, q, qd, qdd, robot.armature)
+    assert np.abs(full - expected).max() <= BACKEND_RTOL * np.abs(expected).max()
+    link = link_efforts(robot, q, qd, qdd, GRAVITY, backend)
+    bare = pin_rnea(ARM, q, qd, qdd)
+    assert np.abs(link - bare).max() <= BACKEND_RTOL * np.abs(bare).max()
+
+
+def test_check_joints_adds_the_rotor_on_the_motor_side(model, motors):
+    robot = load_model(str(model), 0.0)
+    drives = attach_drives(robot, motors, explicit=True, source="motors.toml")
+    _, q, qd, qdd = motion()
+    tau = link_efforts(robot, q, qd, qdd, GRAVITY, "numpy")
+    results = check_joints(robot, tau, qd, qdd, drives)
+    assert [r.joint for r in results] == robot.joint_names
+    drive = drives["joint2"]
+    motor = tau[:, 1] / (drive.ratio * drive.efficiency) + ROTOR_INERTIA * drive.ratio * qdd[:, 1]
+    assert results[1].peak_motor_torque == pytest.approx(np.abs(motor).max(), rel=1e-12)
+    assert results[1].peak_effort == pytest.approx(np.abs(tau[:, 1]).max(), rel=1e-12)
+
+
+def test_singular_samples_match_svd(rng):
+    import panelbot
+
+    robot = panelbot.load_robot()
+    q = rng.uniform(robot.lower, robot.upper, (500, robot.nq))
+    q[::7, 4] = 0.0  # q5 = 0: the wrist is singular
+    sigma = np.linalg.svd(robot.jacobian(q, frame="tool0"), compute_uv=False)[:, -1]
+    tol = 1e-3
+    count, first, echoed = singular_samples(robot, q, tol)
+    assert count == np.sum(sigma < tol) and first == np.flatnonzero(sigma < tol)[0]
+    assert echoed == tol and singular_samples(robot, q, 0.0) is None
+
+
+def copy_bundled(tmp_path, urdf_newer: bool):
+    """The bundled xacro and its committed URDF in tmp_path, the URDF newer or older."""
+    from panelbot.model.loading import BUNDLED_URDF_NAME, bundled_xacro_path
+
+    source = bundled_xacro_path()
+    xacro, urdf = tmp_path / source.name, tmp_path / BUNDLED_URDF_NAME
+    xacro.write_text(source.read_text(encoding="utf-8"), encoding="utf-8")
+    committed = (source.parent / BUNDLED_URDF_NAME).read_text(encoding="utf-8")
+    urdf.write_text(committed.replace("<robot", "<!-- committed copy -->\n<robot", 1))
+    stamp = 1_700_000_000_000_000_000
+    os.utime(xacro, ns=(stamp, stamp))
+    os.utime(urdf, ns=(stamp + (1 if urdf_newer else -1) * 10**9,) * 2)
+    return xacro
+
+
+def same_model(a, b):
+    fields = ("parent_R_body", "parent_p_body", "mass", "com", "inertia", "lower", "upper")
+    assert a.joint_names == b.joint_names and a.frame_names == b.frame_names
+    for name in fields + ("velocity_limit", "effort_limit"):
+        np.testing.assert_array_equal(getattr(a.model, name), getattr(b.model, name))
+
+
+def test_bundled_arm_reads_the_committed_urdf_without_xacro(tmp_path, monkeypatch):
+    from panelbot.model import loading as loading
+    from panelbot.model.robot import Robot
+
+    rendered = loading.render_xacro(loading.bundled_xacro_path())
+    reference = Robot.from_urdf_string(rendered)
+    xacro = copy_bundled(tmp_path, urdf_newer=True)
+    monkeypatch.setattr(loading, "bundled_xacro_path", lambda: xacro)
+
+    def no_xacro(*args, **kwargs):
+        raise AssertionError("xacro ran")
+
+    monkeypatch.setattr(loading, "render_xacro", no_xacro)
+    robot = load_model(None, 0.0)
+    assert "committed copy" in robot.urdf_text and robot.source == str(xacro)
+    same_model(robot, reference)
+
+
+def test_bundled_arm_runs_xacro_when_the_urdf_is_stale_or_arguments_differ(tmp_path, monkeypatch):
+    from panelbot.model import loading as loading
+
+    xacro = copy_bundled(tmp_path, urdf_newer=False)
+    monkeypatch.setattr(loading, "bundled_xacro_path", lambda: xacro)
+    assert "committed copy" not in loading.urdf_text_for()
+    stale = load_model(None, 0.0)
+    os.utime(xacro.parent / loading.BUNDLED_URDF_NAME)  # now newer than the xacro
+    same_model(load_model(None, 0.0), stale)
+    assert "committed copy" not in loading.urdf_text_for(payload=0.0)  # an argument: xacro
+    assert "payload=0.5" in load_model(None, 0.5).urdf_text
+
+
+def test_link_efforts_are_contiguous_per_joint(model):
+    robot = load_model(str(model), 0.0)
+    _, q, qd, qdd = motion()
+    tau = link_efforts(robot, q, qd, qdd, GRAVITY, "numpy")
+    assert tau.shape == q.shape and tau[:, 1].flags.c_contiguous
