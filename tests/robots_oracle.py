@@ -112,13 +112,15 @@ def direct_evaluation(tape, inputs: np.ndarray, terms) -> np.ndarray:
     """Tape terms evaluated directly: every op on fresh arrays, in recording order.
 
     The reference for :class:`panelbot.core._compiler.Program`, which reorders, fuses and
-    reuses rows.
+    reuses rows. An op's operand ``b`` is a value if an int, a constant if a float.
     """
+    from panelbot.core._tape import Var
+
     vals = list(inputs)
-    for ufunc, a, b in tape.ops:
-        vals.append(ufunc(vals[a], b if type(b) is float else vals[b]))
+    for op in tape.ops:
+        vals.append(op.ufunc(vals[op.a], op.b if type(op.b) is float else vals[op.b]))
     n = inputs.shape[1]
-    return np.array([np.full(n, t) if type(t) is float else t[0] * vals[t[1]] for t in terms])
+    return np.array([t.k * vals[t.v] if isinstance(t, Var) else np.full(n, t) for t in terms])
 
 
 def random_states(robot, rng, n):

@@ -1,14 +1,34 @@
-"""panelbot: dynamic model and analysis toolkit of a 6-DoF panel-wiring arm."""
+"""panelbot: dynamic model and analysis toolkit of a 6-DoF panel-wiring arm.
+
+``panelbot.load_robot()`` loads the bundled arm (or a URDF/xacro file) into a
+:class:`panelbot.Robot`. ``import panelbot`` stays light: the model layer is imported on the
+first use of ``Robot`` or ``load_robot``, so that a script needing only the exceptions pays
+for nothing else.
+"""
 
 from panelbot.exceptions import InputError, ModelError, PanelbotError
 
-__all__ = ["InputError", "ModelError", "PanelbotError", "load_robot"]
+TYPE_CHECKING = False  # not ``typing.TYPE_CHECKING``: importing typing costs ~3 ms
+if TYPE_CHECKING:
+    from panelbot.model.loading import load_robot
+    from panelbot.model.robot import Robot
+
+__all__ = ["InputError", "ModelError", "PanelbotError", "Robot", "load_robot"]
 __version__ = "0.1.0"
 
 
-def load_robot(path=None, armature=None, **xacro_args):
-    """Load a robot; see :func:`panelbot.model.loading.load_robot`."""
-    # Imported on first call, so that ``import panelbot`` (e.g. for its exceptions) stays light.
-    from panelbot.model.loading import load_robot as _load_robot
+def __getattr__(name: str) -> object:
+    """``panelbot.Robot`` and ``panelbot.load_robot``, imported on first use."""
+    if name == "load_robot":
+        from panelbot.model.loading import load_robot
 
-    return _load_robot(path, armature=armature, **xacro_args)
+        return load_robot
+    if name == "Robot":
+        from panelbot.model.robot import Robot
+
+        return Robot
+    raise AttributeError(f"module 'panelbot' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

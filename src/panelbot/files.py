@@ -2,7 +2,9 @@
 
 A user-supplied file that cannot be read is one :class:`~panelbot.exceptions.PanelbotError`
 line naming it. Outputs are written to a temporary file in the destination folder and renamed
-(``os.replace``), so an interrupted or failed run never leaves a half-written file.
+(``os.replace``), so an interrupted or failed run never leaves a half-written file; before
+that, :func:`check_output_path` refuses an output that could not be written (format, folder)
+or would overwrite an input, before the command does any work.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO
 
@@ -94,3 +96,40 @@ def _atomic_path(destination: Path) -> Iterator[Path]:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(temporary)
         raise
+
+
+def check_output_path(
+    path: str | os.PathLike[str],
+    option: str,
+    formats: Sequence[str] | None = None,
+    inputs: Mapping[str, str | os.PathLike[str] | None] | None = None,
+) -> None:
+    """Refuse, before any work, an output that could not be written or would destroy an input.
+
+    Commands call this for every output they were asked for before reading or computing
+    anything, so a wrong name costs no time and leaves nothing behind (the writer, e.g.
+    matplotlib's ``savefig``, would otherwise fail only at the end, with a traceback).
+
+    Args:
+        path: the output file as the user gave it.
+        option: the option that named it (``"--plot"``), the prefix of the message.
+        formats: accepted suffixes, lower case with the dot (``(".png", ".svg")``), for
+            writers that choose the format from the name; None accepts any name.
+        inputs: what the command reads, as description -> path (``{"trajectory": ...}``);
+            None entries (inputs not given) are skipped.
+
+    Raises:
+        InputError: a suffix not in ``formats``, a missing folder, a folder in the file's
+            place, or the same file as one of ``inputs``; one line naming the option.
+    """
+    target = Path(path)
+    if formats is not None and target.suffix.lower() not in formats:
+        raise InputError(f"{option} {path}: format must be one of {', '.join(formats)}")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise InputError(f"{option} {path}: folder {folder} does not exist")
+    if target.is_dir():
+        raise InputError(f"{option} {path}: is a folder, not a file")
+    for what, source in (inputs or {}).items():
+        if source is not None and target.resolve() == Path(source).resolve():
+            raise InputError(f"{option} {path}: would overwrite the input {what}")

@@ -1,12 +1,12 @@
-"""The shared CLI contract: one-line errors, exit 2, atomic outputs with normal permissions."""
+"""The shared CLI contract: one-line errors, exit 2, output checks, atomic outputs."""
 
 import os
 
 import pytest
 
-from panelbot.cli._common import parse_xacro_args, run_cli
+from panelbot.cli._common import PLOT_FORMATS, check_outputs, parse_xacro_args, run_cli
 from panelbot.exceptions import InputError, PanelbotError
-from panelbot.files import atomic_output, atomic_path
+from panelbot.files import atomic_output, atomic_path, check_output_path
 
 
 def test_panelbot_error_becomes_one_line_and_exit_2(capsys):
@@ -65,3 +65,64 @@ def test_parse_xacro_args():
     assert parse_xacro_args(["payload=0.2", "a=b=c"]) == {"payload": "0.2", "a": "b=c"}
     with pytest.raises(InputError, match="expected NAME=VALUE"):
         parse_xacro_args(["payload"])
+
+
+@pytest.mark.parametrize(
+    ("name", "formats", "needle"),
+    [
+        ("plot.bmp", (".png", ".pdf"), "--plot {tmp}/plot.bmp: format must be one of .png, .pdf"),
+        ("no/plot.png", None, "--plot {tmp}/no/plot.png: folder {tmp}/no does not exist"),
+        (".", None, "--plot {tmp}: is a folder, not a file"),
+        ("in.csv", None, "--plot {tmp}/in.csv: would overwrite the input trajectory"),
+    ],
+)
+def test_check_output_path_refusals(tmp_path, name, formats, needle):
+    source = tmp_path / "in.csv"
+    source.write_text("t\n")
+    with pytest.raises(InputError) as refusal:
+        check_output_path(
+            tmp_path / name, "--plot", formats, {"model": None, "trajectory": source}
+        )
+    assert str(refusal.value) == needle.replace("{tmp}", str(tmp_path))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["in.csv"]
+
+
+def test_check_output_path_accepts_any_case_of_a_format_and_a_bare_name(tmp_path, monkeypatch):
+    check_output_path(tmp_path / "PLOT.PNG", "--plot", (".png",))
+    monkeypatch.chdir(tmp_path)
+    check_output_path("bare.csv", "--out", None, {"trajectory": "other.csv"})
+
+
+def test_check_outputs_skips_absent_ones_and_refuses_one_file_twice(tmp_path):
+    check_outputs([("--out", None, None), ("--plot", str(tmp_path / "a.png"), PLOT_FORMATS)], {})
+    twice = [("--json", str(tmp_path / "a.png"), None), ("--plot", str(tmp_path / "a.png"), None)]
+    with pytest.raises(InputError, match="--plot .*a.png: is also the --json output"):
+        check_outputs(twice, {})
+
+
+def test_plot_formats_are_those_of_the_torque_plot_writer():
+    from panelbot.plots.torques import FORMATS
+
+    assert PLOT_FORMATS == FORMATS
+
+
+def test_the_package_exports_every_command_main_lazily():
+    import importlib
+    import subprocess
+    import sys
+
+    import panelbot.cli as cli
+
+    for name in cli.__all__:
+        module = importlib.import_module(f"panelbot.cli.{name.removesuffix('_main')}")
+        assert getattr(cli, name) is module.main
+    with pytest.raises(AttributeError):
+        cli.nothing  # noqa: B018
+    loaded = subprocess.run(
+        [sys.executable, "-c", "import sys, panelbot.cli.torques; print(*sorted(sys.modules))"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    others = {"panelbot.cli.export", "panelbot.cli.singularities", "panelbot.cli.trajectory"}
+    assert not others & set(loaded)  # starting one command does not import the others

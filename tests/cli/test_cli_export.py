@@ -16,9 +16,11 @@ PYPROJECT = Path(__file__).resolve().parents[2] / "pyproject.toml"
 
 
 def one_error_line(capsys):
-    err = capsys.readouterr().err.strip()
-    assert err.startswith("panelbot-export: error: ") and "\n" not in err, err
-    return err
+    """The one error line on stderr (after any warning lines of --allow-inconsistent)."""
+    lines = capsys.readouterr().err.strip().splitlines()
+    errors = [line for line in lines if not line.startswith("panelbot-export: warning: ")]
+    assert len(errors) == 1 and errors[0].startswith("panelbot-export: error: "), lines
+    return errors[0]
 
 
 def test_console_script_is_declared():
@@ -68,12 +70,16 @@ def test_plain_urdf_model(tmp_path):
         ([], "nothing to write"),
         (["--arg", "nope=1", "--urdf", "{tmp}/x.urdf"], "unknown xacro argument"),
         (["--arg", "payload", "--urdf", "{tmp}/x.urdf"], "expected NAME=VALUE"),
-        (["--payload", "-1", "--urdf", "{tmp}/x.urdf"], "must be >= 0"),
+        (["--payload", "-1", "--urdf", "{tmp}/x.urdf"], "must be a mass >= 0"),
         (["--payload", "1", "--arg", "payload=2", "--urdf", "{tmp}/x.urdf"], "once"),
         (["--timestep", "0", "--mjcf", "{tmp}/x.xml"], "--timestep must be > 0"),
         (["--mjcf", "{tmp}/missing/x.xml"], "does not exist"),
         (["--model", "{tmp}/none.urdf", "--mjcf", "{tmp}/x.xml"], "no such file"),
-        (["--arg", "correct_inertia=false", "--mjcf", "{tmp}/x.xml"], "A \\+ B >= C"),
+        (["--arg", "correct_inertia=false", "--mjcf", "{tmp}/x.xml"], "inconsistent model"),
+        (
+            ["--arg", "correct_inertia=false", "--allow-inconsistent", "--mjcf", "{tmp}/x.xml"],
+            "A \\+ B >= C",  # MuJoCo refuses what the option lets through
+        ),
     ],
 )
 def test_bad_arguments_are_one_line_exit_2(argv, message, tmp_path, capsys):
@@ -85,10 +91,10 @@ def test_bad_arguments_are_one_line_exit_2(argv, message, tmp_path, capsys):
 
 def test_failed_mjcf_writes_no_urdf_either(tmp_path, capsys):
     urdf = tmp_path / "x.urdf"
-    argv = ["--arg", "correct_inertia=false", "--urdf", str(urdf)]
+    argv = ["--arg", "correct_inertia=false", "--allow-inconsistent", "--urdf", str(urdf)]
     argv += ["--mjcf", str(tmp_path / "x.xml")]
     assert main(argv) == 2
-    one_error_line(capsys)
+    assert "A + B >= C" in one_error_line(capsys)
     assert list(tmp_path.iterdir()) == []
 
 

@@ -1,17 +1,20 @@
 """Inverse dynamics, gravity and mass matrix against Pinocchio, and physical identities.
 
-The compiled recursion (:mod:`panelbot.core.dynamics`
-on :mod:`panelbot.core._compiler`) is also checked
-directly: at chunk boundaries, for every batch shape, bit for bit under any chunking, and
-against a direct evaluation of its recorded tape.
+The compiled recursion (:mod:`panelbot.core.dynamics` on :mod:`panelbot.core._compiler`) is
+also checked directly: at chunk boundaries, for every batch shape, bit for bit under any
+chunking, against a direct evaluation of its recorded tape, and for constants of any real type.
 """
+
+import dataclasses
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from panelbot.core import dynamics as dynamics
-from panelbot.core._compiler import angles
+from panelbot.core._compiler import Program
+from panelbot.core._runner import angles
+from panelbot.core._tape import Tape
 from panelbot.core.kinematics import body_poses
 from panelbot.model.robot import Robot
 from robots_oracle import (
@@ -280,6 +283,33 @@ def test_compiled_program_equals_direct_evaluation_of_the_tape(name, rng):
     f_ext = [(model.frames[f], w) for f, w in wrenches.items()]
     compiled = dynamics.rnea(model, q, qd, qdd, GRAVITY, robot.armature, f_ext)
     np.testing.assert_array_equal(compiled, direct_evaluation(tape, inputs, terms).T)
+
+
+def test_numpy_and_int_constants_record_the_program_python_floats_do():
+    robot, _, _ = load("synthetic_tree")  # prismatic joints, a tree, every construct
+    model, nv = robot.model, robot.nv
+    mass = np.round(10.0 * model.mass)  # whole numbers, so that ints can carry them too
+    armature, minus_g = np.arange(nv) % 3, np.array([0, 2, 10])
+    variants = {  # masses, armature and −g as Python floats, numpy floats, numpy ints, ints
+        "python float": (mass.astype(object), armature.astype(float).tolist(), (0.0, 2.0, 10.0)),
+        "np.float64": (mass, armature.astype(float), minus_g.astype(float)),
+        "np.int64": (mass.astype(np.int64), armature, minus_g),
+        "python int": (mass.astype(np.int64).astype(object), armature.tolist(), (0, 2, 10)),
+    }
+    assert type(variants["python float"][0][1]) is float
+    assert type(variants["python int"][0][1]) is int
+    programs = []
+    for m, arm, g in variants.values():
+        tape = Tape(5 * nv)
+        joint = dynamics._joint_terms(nv)
+        tau = dynamics._rnea_chunk(
+            tape, dataclasses.replace(model, mass=m), joint, g, [None] * nv, arm
+        )
+        assert all(type(t) is float or type(t.k) is float for t in tau)
+        programs.append(Program(tape, tau))
+    for prog in programs:  # the same ufunc calls on the same float constants: the same results
+        assert prog.steps == programs[0].steps and prog.const_values == programs[0].const_values
+        assert all(type(value) is float for value in prog.const_values)
 
 
 def test_armature_adds_exactly_its_reflected_inertia(rng):

@@ -1,6 +1,7 @@
 """Compiled frame programs: Pinocchio at chunk boundaries, chunking, ``out=`` and caching.
 
-The tape and the compiler themselves are tested in ``test_compiled.py``.
+The tape, the compiler and the runner themselves are tested in ``test_tape.py``,
+``test_compiler.py`` and ``test_runner.py``.
 """
 
 import gc

@@ -1,5 +1,7 @@
 """URDF -> model: joint order, merged inertias, limits and refused constructs."""
 
+import xml.etree.ElementTree as ET
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -128,3 +130,114 @@ def test_fixed_children_are_merged_into_the_parent_body():
 def test_a_robot_without_moving_joints_is_refused():
     with pytest.raises(ModelError, match="no revolute"):
         parse_urdf('<robot name="rock"><link name="a"/></robot>')
+
+
+def one_line_error(text, source="bad.urdf"):
+    """The message of the ModelError that building ``text`` raises, checked to be one line."""
+    with pytest.raises(ModelError) as error:
+        parse_urdf(text, source=source)
+    message = str(error.value)
+    assert "\n" not in message and message.startswith(f"{source}: "), message
+    return message
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        (
+            '<origin xyz="0 0 1"',
+            '<origin xyz="0 1"',
+            "joint 'hinge': <origin xyz> expected 3 numbers, got '0 1'",
+        ),
+        ('rpy="0.1 0.2 0.3"', 'rpy="0.1 zero 0.3"', "joint 'hinge': <origin rpy> expected 3"),
+        ('<axis xyz="0 0 1"/>', '<axis xyz="0 0 nan"/>', "joint 'hinge': <axis xyz> '0 0 nan'"),
+        ('<axis xyz="0 0 1"/>', '<axis xyz=""/>', "joint 'hinge': <axis xyz> expected 3"),
+        ('effort="10"', 'effort="ten"', "joint 'hinge': <limit effort> 'ten' is not a number"),
+        ('lower="-1"', 'lower="nan"', "joint 'hinge': <limit lower> is NaN"),
+        ('<mass value="2"/>', '<mass value="abc"/>', "link 'arm': <mass value> 'abc' is not a"),
+        ('<mass value="2"/>', '<mass value="inf"/>', "link 'arm': <mass value> is not finite"),
+        ('ixx="0.1"', 'ixx="0.1 0.2"', "link 'arm': <inertia ixx> '0.1 0.2' is not a number"),
+        ('xyz="0.1 0 0"', 'xyz="0.1 0 0 0"', "link 'arm': <origin xyz> expected 3 numbers"),
+        ('<parent link="base"/>', "", "joint 'hinge' has no <parent link=...>"),
+        ('<child link="arm"/>', '<child link=""/>', "joint 'hinge' has no <child link=...>"),
+        ('<joint name="hinge"', "<joint", "a <joint> has no name"),
+        ('<link name="base"/>', "<link/>", "a <link> has no name"),
+        ('<robot name="one">', "<robot>", "<robot> has no name"),
+    ],
+)
+def test_malformed_entries_are_one_line_errors_naming_link_or_joint(old, new, message):
+    text = one_joint()
+    assert text.count(old) == 1, old
+    assert message in one_line_error(text.replace(old, new))
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ('<link name="arm"/>', "link 'arm' is defined twice"),
+        (
+            '<link name="b"/><joint name="hinge" type="fixed"><parent link="arm"/>'
+            '<child link="b"/></joint>',
+            "joint 'hinge' is defined twice",
+        ),
+        (  # a loop beside the tree: every link has one parent, one root, yet x and y hang free
+            '<link name="x"/><link name="y"/>'
+            '<joint name="xy" type="fixed"><parent link="x"/><child link="y"/></joint>'
+            '<joint name="yx" type="fixed"><parent link="y"/><child link="x"/></joint>',
+            "links ['x', 'y'] form a loop that the root link does not reach",
+        ),
+        ('<link name="loose"/>', "expected one root link, found ['base', 'loose']"),
+        (
+            '<joint name="j" type="fixed"><parent link="arm"/><child link="nowhere"/></joint>',
+            "joint 'j' refers to unknown link 'nowhere'",
+        ),
+    ],
+)
+def test_broken_trees_are_one_line_errors(extra, message):
+    assert message in one_line_error(one_joint().replace("</robot>", extra + "</robot>"))
+
+
+def test_a_document_that_is_not_a_urdf_is_refused():
+    assert "root element is <sdf>" in one_line_error("<sdf/>")
+
+
+def test_a_zero_axis_is_refused():
+    assert "joint 'hinge' has a zero axis" in one_line_error(one_joint(axis="0 0 0"))
+
+
+def test_default_axis_is_x():
+    text = one_joint().replace('<axis xyz="0 0 1"/>', "")
+    np.testing.assert_array_equal(
+        parse_urdf(text).parent_R_body, parse_urdf(one_joint(axis="1 0 0")).parent_R_body
+    )
+
+
+def test_a_parsed_element_builds_the_same_model():
+    text = urdf_text("synthetic_tree")
+    from_text, from_root = parse_urdf(text), parse_urdf(ET.fromstring(text))
+    assert from_text.joint_names == from_root.joint_names
+    assert list(from_text.frames) == list(from_root.frames)
+    for field in ("parent_R_body", "parent_p_body", "mass", "com", "inertia", "lower"):
+        np.testing.assert_array_equal(getattr(from_text, field), getattr(from_root, field))
+
+
+@pytest.mark.parametrize(
+    ("inertial", "mass"),
+    [
+        ('<mass value="2"/>', 2.0),  # no <inertia>: a point mass
+        ('<origin xyz="0.1 0 0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>', 0.0),
+        ('<mass/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>', 0.0),
+    ],
+)
+def test_an_inertial_without_inertia_or_mass_is_read_as_pinocchio_reads_it(inertial, mass):
+    # Pinocchio's parser logs an error for each of these and builds what is compared here
+    template = one_joint()
+    start, end = template.index("<inertial>"), template.index("</inertial>")
+    text = f"{template[:start]}<inertial>{inertial}{template[end:]}"
+    model = parse_urdf(text)
+    (pinocchio_inertia,) = pin.buildModelFromXML(text).inertias[1:]
+    assert model.mass[0] == pinocchio_inertia.mass == mass
+    np.testing.assert_allclose(model.inertia[0], pinocchio_inertia.inertia, atol=MASS_TOL)
+    np.testing.assert_allclose(
+        np.linalg.norm(model.com[0]), np.linalg.norm(pinocchio_inertia.lever)
+    )

@@ -21,8 +21,8 @@ from panelbot.exceptions import InputError
 from panelbot.trajectory.csv_io import Trajectory
 from panelbot.trajectory.derivatives import STENCIL, quintic
 
-BACKEND_RTOL = 1e-9  # numpy RNEA vs pinocchio.rnea, as tests/test_cli_torques.py
-DERIVED_RTOL = 1e-6  # rates derived from 1 kHz positions, as tests/test_cli_torques.py
+BACKEND_RTOL = 1e-9  # numpy RNEA vs pinocchio.rnea, as tests/cli/test_cli_torques.py
+DERIVED_RTOL = 1e-6  # rates derived from 1 kHz positions, as tests/cli/test_cli_torques.py
 G = 9.81  # [m/s²]
 GRAVITY = np.array([0.0, 0.0, -G])
 ROTOR_INERTIA = 1e-4  # [kg·m²], MOTORS below
@@ -77,6 +77,7 @@ def test_attach_drives_sets_reflected_armature(model, motors):
     assert set(chosen) == {"joint1", "joint2"}
     np.testing.assert_allclose(robot.armature, [d.armature for d in chosen.values()])
     assert robot.armature[1] == pytest.approx(ROTOR_INERTIA * RATIO**2, rel=1e-12)
+    assert not robot.armature.flags.writeable  # set through Robot's validating setter
 
 
 def test_attach_drives_skips_or_rejects_a_misfit(model, motors):

@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 import panelbot
+from panelbot.core.rotations import log3
 from panelbot.exceptions import PanelbotError
 from panelbot.ik import solver as ik
 from panelbot.ik.closed_form import geometry_of
@@ -32,7 +33,7 @@ def _check_round_trips(robot, results, position, rotation=None, approach=None):
     pose = robot.fk(q)
     assert np.linalg.norm(pose[:, :3, 3] - position[owner], axis=1).max() <= POSITION_TOL
     if rotation is not None:
-        rot_err = ik.log3(pose[:, :3, :3] @ np.swapaxes(rotation[owner], 1, 2))
+        rot_err = log3(pose[:, :3, :3] @ np.swapaxes(rotation[owner], 1, 2))
         assert np.linalg.norm(rot_err, axis=1).max() <= ORIENTATION_TOL
     else:
         cross = np.linalg.norm(np.cross(pose[:, :3, 0], approach[owner]), axis=1)

@@ -8,7 +8,7 @@ import panelbot
 from panelbot.ik import solver as ik
 from panelbot.ik.closed_form import _wrap, geometry_of
 
-POSITION_TOL = 1e-9  # m, as tests/test_ik.py
+POSITION_TOL = 1e-9  # m, as tests/ik/test_ik.py
 
 
 @pytest.fixture(scope="module")

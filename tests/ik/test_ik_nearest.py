@@ -9,7 +9,7 @@ from panelbot.ik.closed_form import geometry_of
 from panelbot.ik.nearest import _illinois, branch_tangents, nearest_branches
 from round_off import perturb_kinematics
 
-IK_TOL = 1e-9  # [m] and [rad], the bound of tests/test_ik.py
+IK_TOL = 1e-9  # [m] and [rad], the bound of tests/ik/test_ik.py
 TANGENT_TOL = 1e-6  # central differences with h = 1e-6 rad: O(h²) plus round-off / h
 STATIONARY_TOL = 1e-9  # d'(φ) at the polished yaw [m² or rad² per rad]
 AGREE_TOL = 1e-9  # closed form vs numeric projection [m or rad]

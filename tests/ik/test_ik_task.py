@@ -1,17 +1,13 @@
-"""The IK task residual: its Jacobian against central differences, and log3 near π."""
+"""The IK task residual: its Jacobian against central differences (log3: tests/core)."""
 
 import numpy as np
 import pytest
 
 import panelbot
-from panelbot.ik.task import log3, task_residual
+from panelbot.ik.task import task_residual
 
 STEP = 1e-6  # central-difference step [m or rad]
 DIFFERENCE_TOL = 1e-8  # O(STEP²) truncation plus round-off / STEP
-LOG_TOL = 1e-12  # [rad]
-#: Just outside log3's near-π branch (sin θ ≥ 1e-6) the axis comes from w = sin θ·a, whose
-#: absolute round-off ε makes the result good to about ε·π / sin θ.
-CONDITIONED_TOL = 1e-15 / 1e-5  # [rad] at sin θ = 1e-5
 
 
 @pytest.fixture(scope="module")
@@ -34,21 +30,3 @@ def test_task_jacobian_matches_central_differences(robot, kind):
         ahead = task_residual(robot, q + delta, pose[:, :3, 3], rotation, approach)[0]
         behind = task_residual(robot, q - delta, pose[:, :3, 3], rotation, approach)[0]
         assert np.abs((ahead - behind) / (2 * STEP) + jac[..., j]).max() < DIFFERENCE_TOL
-
-
-def test_log3_near_pi():
-    axis = np.array([1.0, 2.0, -2.0]) / 3.0
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    for angle, tol in (
-        (np.pi, LOG_TOL),
-        (np.pi - 1e-8, LOG_TOL),
-        (np.pi - 1e-5, CONDITIONED_TOL),
-        (2.0, LOG_TOL),
-        (1e-9, LOG_TOL),
-        (0.0, LOG_TOL),
-    ):
-        rot = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
-        w = log3(rot[None])[0]
-        if angle == np.pi:  # ±axis·π are the same rotation
-            w = w * np.sign(w @ axis)
-        assert np.abs(w - angle * axis).max() < tol

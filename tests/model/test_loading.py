@@ -1,10 +1,15 @@
 """Loading URDF and xacro files: the bundled arm, plain files and every bad input."""
 
+import subprocess
+import sys
 import warnings
+import xml.etree.ElementTree as ET
 
+import numpy as np
+import pinocchio as pin
 import pytest
 
-from panelbot.exceptions import ModelError
+from panelbot.exceptions import InputError, ModelError
 from panelbot.model.loading import (
     ModelWarning,
     bundled_xacro_path,
@@ -12,6 +17,7 @@ from panelbot.model.loading import (
     render_xacro,
     urdf_text_for,
 )
+from panelbot.physics import DEFAULT_GRAVITY
 
 PENDULUM = """<?xml version="1.0"?>
 <robot name="pendulum">
@@ -24,6 +30,17 @@ PENDULUM = """<?xml version="1.0"?>
     <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
 </robot>
 """
+
+#: PENDULUM with a fixed tool0 1 m along the arm, beside its centre of mass.
+PENDULUM_WITH_TOOL = PENDULUM.replace(
+    "</robot>",
+    '<link name="tip"/><joint name="tip_joint" type="fixed"><parent link="arm"/>'
+    '<child link="tip"/></joint><link name="tool0"/><joint name="tool0_joint" type="fixed">'
+    '<parent link="arm"/><child link="tool0"/><origin xyz="1 0 0"/></joint></robot>',
+)
+
+#: Gravity torques of a one-joint pendulum [N·m]: a few roundings of terms of order 10.
+TORQUE_TOL = 1e-12
 
 
 def one_line(error):
@@ -114,3 +131,125 @@ def test_default_model_loads_silently():
         warnings.simplefilter("error")
         robot = load_robot()
     assert robot.joint_names == [f"joint{i}" for i in range(1, 7)]
+
+
+#: Modules the everyday load must not import (yourdfpy pulls in trimesh, scipy, networkx and
+#: lxml, about 0.8 s); Pinocchio and matplotlib are never needed to load a model either.
+HEAVY_MODULES = ("yourdfpy", "trimesh", "scipy", "networkx", "lxml", "pinocchio", "matplotlib")
+
+
+def test_loading_imports_no_heavy_module(tmp_path):
+    path = tmp_path / "pendulum.urdf"
+    path.write_text(PENDULUM_WITH_TOOL)
+    code = (
+        "import sys, panelbot\n"
+        "panelbot.load_robot()\n"
+        f"panelbot.load_robot({str(path)!r}, payload=0.5)\n"
+        f"heavy = {HEAVY_MODULES!r}\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60
+    )
+    assert done.stdout.strip() == "[]", done.stdout
+
+
+def test_the_urdf_text_is_parsed_once(tmp_path, monkeypatch):
+    from panelbot import load_robot
+
+    path = tmp_path / "pendulum.urdf"
+    path.write_text(PENDULUM_WITH_TOOL)
+    load_robot(path)  # imports and caches first
+    parses = []
+    real = ET.fromstring
+
+    def counting(text, *args, **kwargs):
+        parses.append(len(text))
+        return real(text, *args, **kwargs)
+
+    monkeypatch.setattr(ET, "fromstring", counting)
+    for kwargs in ({}, {"payload": 0.5}):
+        parses.clear()
+        load_robot(path, **kwargs)
+        assert len(parses) == 1, kwargs
+    parses.clear()
+    load_robot()
+    assert len(parses) == 1
+
+
+def test_a_payload_on_a_plain_urdf_is_a_point_mass_at_tool0(tmp_path):
+    from panelbot import load_robot
+
+    path = tmp_path / "pendulum.urdf"
+    path.write_text(PENDULUM_WITH_TOOL)
+    bare, loaded = load_robot(path), load_robot(path, payload=0.5)
+    added = set(loaded.frame_names) - set(bare.frame_names)
+    assert added == {"panelbot_payload", "panelbot_payload_joint"}
+    # the URDF text carries the payload too: Pinocchio, reading it, is the oracle
+    q = np.array([[0.3], [-1.2]])
+    model = loaded.to_pinocchio()
+    data = model.createData()
+    expected = [pin.computeGeneralizedGravity(model, data, qk) for qk in q]
+    np.testing.assert_allclose(
+        loaded.gravity_torques(q), expected, rtol=TORQUE_TOL, atol=TORQUE_TOL
+    )
+    # 0.5 kg at 1 m along x, turning about +y: height z = -sin q, so g(q) = dV/dq = -m g cos q
+    lift = loaded.gravity_torques(q) - bare.gravity_torques(q)
+    g = -DEFAULT_GRAVITY[2]
+    np.testing.assert_allclose(lift[:, 0], -0.5 * g * np.cos(q[:, 0]), rtol=TORQUE_TOL)
+
+
+def test_a_xacro_declaring_payload_gets_it_as_its_argument():
+    from panelbot import load_robot
+
+    robot = load_robot(payload=0.5)
+    assert "payload=0.5" in robot.urdf_text and "panelbot_payload" not in robot.frame_names
+
+
+def test_a_xacro_without_a_payload_argument_gets_the_point_mass(tmp_path):
+    from panelbot import load_robot
+
+    path = tmp_path / "pendulum.urdf.xacro"
+    path.write_text(
+        PENDULUM_WITH_TOOL.replace(
+            '<robot name="pendulum">',
+            '<robot name="pendulum" xmlns:xacro="http://www.ros.org/wiki/xacro">',
+        )
+    )
+    assert "panelbot_payload" in load_robot(path, payload=0.25).frame_names
+
+
+@pytest.mark.parametrize("payload", [-0.1, float("nan"), float("inf"), "heavy"])
+def test_a_payload_must_be_a_finite_mass(payload):
+    from panelbot import load_robot
+
+    with pytest.raises(InputError) as error:
+        load_robot(payload=payload)
+    assert "payload must be a finite mass >= 0 kg" in one_line(error)
+
+
+def test_a_payload_needs_tool0_and_a_free_name(tmp_path):
+    from panelbot import load_robot
+
+    path = tmp_path / "pendulum.urdf"
+    path.write_text(PENDULUM)
+    with pytest.raises(InputError) as error:
+        load_robot(path, payload=0.5)
+    assert one_line(error).endswith(
+        "pendulum.urdf: a payload needs a link named tool0 in the model"
+    )
+    path.write_text(PENDULUM_WITH_TOOL.replace('"tip"', '"panelbot_payload"'))
+    with pytest.raises(InputError, match="already has a link named panelbot_payload"):
+        load_robot(path, payload=0.5)
+
+
+def test_a_malformed_number_through_the_loader_names_file_and_link(tmp_path):
+    from panelbot import load_robot
+
+    path = tmp_path / "pendulum.urdf"
+    path.write_text(PENDULUM.replace('<mass value="2"/>', '<mass value="two"/>'))
+    with pytest.raises(ModelError) as error:
+        load_robot(path)
+    assert one_line(error).endswith(
+        "pendulum.urdf: link 'arm': <mass value> 'two' is not a number"
+    )

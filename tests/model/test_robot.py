@@ -118,3 +118,29 @@ def test_wrench_batch_that_does_not_broadcast_is_an_input_error():
     q = np.zeros((4, robot.nv))
     with pytest.raises(InputError, match="does not broadcast"):
         robot.rnea(q, q, q, f_ext={"tool0": np.zeros((3, 6))})
+
+
+def test_armature_assignment_is_validated_like_the_constructor():
+    robot = Robot.from_urdf_string(urdf_text("panelbot"), source="panelbot.urdf")
+    robot.armature = 0.1
+    np.testing.assert_array_equal(robot.armature, np.full(6, 0.1))
+    robot.armature = {"joint2": 0.2}
+    np.testing.assert_array_equal(robot.armature, [0.0, 0.2, 0.0, 0.0, 0.0, 0.0])
+    before = robot.armature
+    for bad in (-1.0, [0.1] * 5, [np.nan] * 6, {"joint9": 1.0}, {"joint1": "x"}, "heavy"):
+        with pytest.raises(ModelError, match="panelbot.urdf: armature"):
+            robot.armature = bad
+    np.testing.assert_array_equal(robot.armature, before)  # a refused value changes nothing
+    with pytest.raises(ValueError, match="read-only"):
+        robot.armature[0] = -1.0  # nor can the array be changed past the validation
+    robot.armature = None
+    np.testing.assert_array_equal(robot.armature, np.zeros(6))
+
+
+def test_package_exports_the_robot_api():
+    assert panelbot.Robot is Robot and callable(panelbot.load_robot)
+    assert {"Robot", "load_robot", "PanelbotError", "InputError", "ModelError"} <= set(
+        panelbot.__all__
+    )
+    with pytest.raises(AttributeError):
+        panelbot.no_such_name  # noqa: B018

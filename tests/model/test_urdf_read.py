@@ -6,15 +6,16 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from panelbot.core.rotations import rpy_quaternion
 from panelbot.exceptions import ModelError
 from panelbot.model.urdf import (
     MOVING_JOINT_TYPES,
     floats,
     kinematic_tree,
     link_mass,
+    origin_pose,
     parse_urdf,
     read_origin,
-    rpy_quaternion,
     transmission_reductions,
 )
 
@@ -41,6 +42,16 @@ def test_rpy_quaternion_matches_pinocchio(rng):
         mujoco.mju_quat2Mat(matrix, rpy_quaternion(rpy))
         expected = pin.rpy.rpyToMatrix(*rpy)
         assert np.abs(matrix.reshape(3, 3) - expected).max() <= ROTATION_TOL
+
+
+def test_origin_pose_is_urdf_fixed_axis_rpy_like_pinocchio(rng):
+    for xyz, rpy in rng.uniform(-np.pi, np.pi, (50, 2, 3)):
+        text = f'<origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>'
+        pose = origin_pose(ET.fromstring(text), "joint 'j'")
+        assert np.abs(pose[:3, :3] - pin.rpy.rpyToMatrix(*rpy)).max() <= ROTATION_TOL
+        np.testing.assert_array_equal(pose[:3, 3], xyz)
+        np.testing.assert_array_equal(pose[3], [0, 0, 0, 1])
+    np.testing.assert_array_equal(origin_pose(None, "joint 'j'"), np.eye(4))
 
 
 def test_origin_defaults_to_zero_and_counts_numbers():
@@ -106,6 +117,10 @@ def test_transmission_reductions_in_both_styles():
     ("body", "message"),
     [
         ("<actuator name='m'/>", "names no joint"),
+        (
+            "<joint name='j1'/><actuator><mechanicalReduction>x</mechanicalReduction></actuator>",
+            "mechanicalReduction 'x' is not a number",
+        ),
         (
             "<joint name='j1'/><actuator><mechanicalReduction>0</mechanicalReduction></actuator>",
             "> 0",

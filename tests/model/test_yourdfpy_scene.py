@@ -1,8 +1,9 @@
 """yourdfpy's scene graph of the committed URDF places every link where ``robot.fk`` does.
 
-yourdfpy composes the URDF's joint origins and axes into a trimesh scene graph on its own
-(the project only uses yourdfpy's XML parser), so this is an independent FK oracle; Pinocchio
-is checked on the same poses as a third opinion.
+yourdfpy parses the URDF and composes its joint origins and axes into a trimesh scene graph on
+its own (panelbot reads URDF with ElementTree and never imports yourdfpy), so this is an
+independent FK oracle; Pinocchio is checked on the same poses as a third opinion. Every robot
+of the oracle set is checked the same way in ``test_urdf_poses_yourdfpy.py``.
 """
 
 import numpy as np

@@ -14,7 +14,7 @@ from panelbot.mujoco.model import rigid_body_arm
 
 mujoco = pytest.importorskip("mujoco")
 
-#: Same bound as tests/test_mujoco_model.py; measured 1.3e-15.
+#: Same bound as tests/mujoco/test_mujoco_model.py; measured 1.3e-15.
 RELATIVE_TOL = 1e-8
 N_STATES = 200
 #: Like mujoco_menagerie's model test: simulate this long [s] under random controls.

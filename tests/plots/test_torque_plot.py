@@ -1,18 +1,67 @@
+"""The effort plot: formats, what every panel shows, and the cheap layout (issue 10).
+
+The drawn lines are checked against the motor-check functions they come from (an identity:
+the same formulas, evaluated here on the same inputs); the layout checks read the artists'
+boxes from an Agg render of the very figure that was saved.
+"""
+
 import numpy as np
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
+from panelbot.drives.motor_check import available_effort, motor_speed, motor_torque
 from panelbot.drives.motors import load_motors
 from panelbot.exceptions import InputError
+from panelbot.plots._ticks import InViewLocator
 from panelbot.plots.torques import envelope, plot_torques
 
 MAGIC = {".png": b"\x89PNG", ".svg": b"<?xml", ".pdf": b"%PDF"}
+NAMES = ["joint1", "joint2", "joint3"]
+LINEAR = [True, False, False]
+LIMITS = np.array([700.0, np.inf, 15.45])  # [N, N·m, N·m]; joint2 without a URDF limit
+TICKS_PER_PANEL = 14  # x and y major ticks built per panel, at most: only those in view
+PIXEL = 1.0  # layout slack [px]
 
 
 def data(n=400):
     t = np.linspace(0, 2, n)
-    tau = np.column_stack([100 + np.sin(t), np.cos(t)])
-    qd = np.column_stack([0.01 * np.ones(n), np.sin(t)])
-    return t, tau, qd, np.zeros_like(qd)
+    tau = np.column_stack([100 + np.sin(t), np.cos(t), 0.1 * np.sin(3 * t)])
+    qd = np.column_stack([0.01 * np.ones(n), np.sin(t), np.cos(t)])
+    return t, tau, qd, np.cos(2 * t)[:, None] * np.ones(3)
+
+
+@pytest.fixture
+def saved(monkeypatch):
+    """Figures passed to ``Figure.savefig`` during the test, in order."""
+    figures = []
+    original = Figure.savefig
+
+    def savefig(self, *args, **kwargs):
+        figures.append(self)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", savefig)
+    return figures
+
+
+def draw(folder, saved, scale=1.0):
+    """Plot three joints (efforts times ``scale``), joint3 without a motor; return the figure
+    as saved, drawn again on an Agg canvas so its artists have their boxes."""
+    t, tau, qd, qdd = data()
+    drives = load_motors()
+    drives = {"joint1": drives["joint1"], "joint2": drives["joint2"]}
+    limits = LIMITS * abs(scale)
+    plot_torques(folder / "x.png", t, scale * tau, qd, qdd, NAMES, LINEAR, limits, drives, "title")
+    drawn = saved[-1]
+    FigureCanvasAgg(drawn).draw()
+    return drawn
+
+
+@pytest.fixture
+def figure(tmp_path, saved):
+    return draw(tmp_path, saved)
 
 
 @pytest.mark.parametrize("suffix", sorted(MAGIC))
@@ -20,17 +69,7 @@ def test_writes_each_format_atomically(tmp_path, suffix):
     t, tau, qd, qdd = data()
     drives = load_motors()
     path = tmp_path / f"torques{suffix}"
-    plot_torques(
-        path,
-        t,
-        tau,
-        qd,
-        qdd,
-        ["joint1", "joint2"],
-        [True, False],
-        np.array([700.0, np.inf]),
-        {"joint1": drives["joint1"]},
-    )
+    plot_torques(path, t, tau, qd, qdd, NAMES, LINEAR, LIMITS, {"joint1": drives["joint1"]})
     assert path.read_bytes().startswith(MAGIC[suffix])
     assert [p.name for p in tmp_path.iterdir()] == [path.name]
 
@@ -38,10 +77,103 @@ def test_writes_each_format_atomically(tmp_path, suffix):
 def test_bad_extension_writes_nothing(tmp_path):
     t, tau, qd, qdd = data()
     with pytest.raises(InputError, match="plot format"):
-        plot_torques(
-            tmp_path / "x.jpg", t, tau, qd, qdd, ["a", "b"], [False, False], np.ones(2), {}
-        )
+        plot_torques(tmp_path / "x.jpg", t, tau, qd, qdd, NAMES, LINEAR, LIMITS, {})
     assert list(tmp_path.iterdir()) == []
+
+
+def test_every_panel_shows_its_efforts_limits_and_curves(figure):
+    t, tau, qd, qdd = data()
+    drives = load_motors()
+    panels = np.reshape(figure.axes, (len(NAMES), 2))
+    assert [ax.get_ylabel() for ax in panels[:, 0]] == [
+        "joint1 force [N]",
+        "joint2 torque [N·m]",
+        "joint3 torque [N·m]",
+    ]
+    assert [ax.get_ylabel() for ax in panels[:, 1]] == ["nema23 [N·m]", "nema34 [N·m]", ""]
+    for i, (left, right) in enumerate(panels):
+        lines = [line.get_ydata() for line in left.lines]
+        assert np.array_equal(lines[0], tau[:, i])  # 400 samples: no envelope
+        limits = sorted(float(y[0]) for y in lines[1:3]) if np.isfinite(LIMITS[i]) else []
+        assert limits == ([-LIMITS[i], LIMITS[i]] if limits else [])
+        drive = drives[NAMES[i]] if i < 2 else None
+        if drive is None:
+            assert not right.lines and [x.get_text() for x in right.texts] == [
+                "no motor in the motors file"
+            ]
+            assert len(right.get_yticks()) == 0
+            continue
+        if drive.linear:  # the screw's thrust at speed, both signs
+            thrust = available_effort(qd[:, i], drive)
+            assert np.array_equal(lines[-2], thrust) and np.array_equal(lines[-1], -thrust)
+        motor = [line.get_ydata() for line in right.lines]
+        pullout = drive.motor.available_torque(motor_speed(qd[:, i], drive))
+        assert np.array_equal(motor[0], motor_torque(tau[:, i], qdd[:, i], drive))
+        assert np.array_equal(motor[1], pullout) and np.array_equal(motor[2], -pullout)
+    assert [ax.get_title() for ax in panels[0]] == ["link side (joint effort)", "motor side"]
+    assert figure.get_suptitle() == "title"
+    assert [ax.get_xlabel() for ax in panels[-1]] == ["t [s]", "t [s]"]
+
+
+def test_one_legend_per_column_above_the_panels(figure):
+    assert all(ax.get_legend() is None for ax in figure.axes)
+    entries = [[text.get_text() for text in legend.get_texts()] for legend in figure.legends]
+    assert entries == [
+        ["link-side effort", "URDF effort limit", "drive thrust at speed"],
+        ["motor torque (with rotor)", "pull-out at speed"],
+    ]
+    renderer = figure.canvas.get_renderer()
+    top = figure.axes[0].get_window_extent(renderer).y1
+    for legend, title in zip(figure.legends, (ax.title for ax in figure.axes[:2]), strict=True):
+        box = legend.get_window_extent(renderer)
+        assert box.y0 >= top - PIXEL  # over no data
+        assert box.y1 <= title.get_window_extent(renderer).y0 + PIXEL  # under the title
+
+
+@pytest.mark.parametrize("scale", [1.0, 3e-4, 0.017, 1.23e5, -1.5e6])
+def test_fixed_margins_hold_every_label(tmp_path, saved, scale):
+    figure = draw(tmp_path, saved, scale)
+    assert figure.get_layout_engine() is None  # no layout pass at draw time
+    renderer = figure.canvas.get_renderer()
+    page = figure.bbox
+    for ax in figure.axes:
+        box = ax.get_tightbbox(renderer)  # panel, tick labels and axis labels
+        assert page.x0 - PIXEL <= box.x0 and box.x1 <= page.x1 + PIXEL
+        assert page.y0 - PIXEL <= box.y0 and box.y1 <= page.y1 + PIXEL
+    # the motor column's tick labels and y labels stay clear of the link column's panels
+    link_column = max(ax.get_window_extent(renderer).x1 for ax in figure.axes[::2])
+    for ax in figure.axes[1::2]:
+        assert ax.get_tightbbox(renderer).x0 >= link_column - PIXEL
+
+
+def test_only_ticks_in_view_are_built(figure):
+    for ax in figure.axes:
+        for axis, (low, high) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+            locations = axis.get_majorticklocs()
+            assert np.all((locations >= low) & (locations <= high))
+        assert len(ax.xaxis.majorTicks) + len(ax.yaxis.majorTicks) <= TICKS_PER_PANEL
+
+
+def test_in_view_locator_keeps_maxn_ticks_inside_the_view(rng):
+    ax = Figure().subplots()
+    for _ in range(20):
+        low = rng.uniform(-1e3, 1e3)
+        high = low + 10.0 ** rng.uniform(-4, 4)
+        ax.set_ylim(low, high)
+        reference = MaxNLocator(5).tick_values(low, high)
+        ax.yaxis.set_major_locator(InViewLocator(5))
+        ticks = np.asarray(ax.yaxis.get_major_locator()())
+        assert np.array_equal(ticks, reference[(reference >= low) & (reference <= high)])
+
+
+def test_long_trajectory_is_drawn_as_its_envelope(tmp_path, saved, rng):
+    n = 50_000
+    t = np.linspace(0, 10, n)
+    tau = rng.normal(size=(n, 1))
+    plot_torques(tmp_path / "x.png", t, tau, tau, tau, ["j"], [False], np.array([np.inf]), {})
+    (line,) = saved[0].axes[0].lines
+    assert line.get_ydata().size <= 4000
+    assert line.get_ydata().max() == tau.max() and line.get_ydata().min() == tau.min()
 
 
 def test_envelope_keeps_extremes(rng):

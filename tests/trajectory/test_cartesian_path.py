@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import panelbot
+from panelbot.core.rotations import exp3, log3
 from panelbot.ik import solver as ik
 from panelbot.trajectory import cartesian as cp
 from panelbot.trajectory.quintic import quintic_path
@@ -38,13 +39,13 @@ def test_cartesian_vias_lines_and_branch_continuity():
 
 
 ROTATION_TOL = 1e-12  # [rad]
-IK_TOL = 1e-9  # [m] and [rad], the bound of tests/test_ik.py
+IK_TOL = 1e-9  # [m] and [rad], the bound of tests/ik/test_ik.py
 
 
 def test_exp3_inverts_log3(rng):
     axes = rng.normal(size=(50, 3))
     w = axes / np.linalg.norm(axes, axis=1)[:, None] * rng.uniform(0.0, 3.0, (50, 1))
-    back = ik.log3(np.array([cp._exp3(v) for v in w]))
+    back = log3(np.array([exp3(v) for v in w]))
     assert np.abs(back - w).max() < ROTATION_TOL
 
 
@@ -60,7 +61,7 @@ def test_pose_line_keeps_orientation_and_stays_straight():
     offset = pose[:, :3, 3] - start[:3, 3]
     direction = (end - start[:3, 3]) / np.linalg.norm(end - start[:3, 3])
     assert np.abs(np.cross(offset, direction)).max() < IK_TOL
-    assert np.abs(ik.log3(pose[:, :3, :3] @ start[:3, :3].T)).max() < IK_TOL
+    assert np.abs(log3(pose[:, :3, :3] @ start[:3, :3].T)).max() < IK_TOL
 
 
 def test_unreachable_via_names_its_label():

@@ -3,8 +3,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from panelbot.core.rotations import rpy_matrix
 from panelbot.exceptions import InputError
-from panelbot.trajectory.task_file import load_task, parse_task, rpy_matrix
+from panelbot.trajectory.task_file import load_task, parse_task
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "wiring.toml"
 GOOD = """

@@ -1,21 +1,39 @@
-"""Shared command-line plumbing: one-line errors, exit codes, model options.
+"""Shared command-line plumbing: one-line errors, exit codes, output checks, model options.
 
 Every console script follows the same contract: ``main(argv=None) -> int``; a
-:class:`~panelbot.exceptions.PanelbotError` becomes one line on stderr and exit
-status 2; outputs go through :mod:`panelbot.files` (atomic writes).
+:class:`~panelbot.exceptions.PanelbotError` becomes one line on stderr and exit status 2;
+every output is checked (:func:`check_outputs`) before any work and written through
+:mod:`panelbot.files` (atomic writes). Every command that takes a robot takes it through the
+same options (:func:`add_model_arguments`) and loads it through :func:`load_model` or
+:func:`model_text`, which refuse a model failing the inertia consistency check unless
+``--allow-inconsistent`` is given.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from panelbot.exceptions import InputError, PanelbotError
+from panelbot.exceptions import InputError, ModelError, PanelbotError
+from panelbot.files import check_output_path
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
 EXIT_USAGE = 2
+#: Formats of every figure a command writes (matplotlib's Agg raster and vector writers).
+PLOT_FORMATS = (".png", ".svg", ".pdf")
+
+#: One output of a command: (option, file or None when not asked for, accepted suffixes or
+#: None for any name).
+Output = tuple[str, "str | None", "Sequence[str] | None"]
 
 
 def new_parser(prog: str, description: str | None, epilog: str) -> argparse.ArgumentParser:
@@ -57,6 +75,34 @@ def run_cli(prog: str, body: Callable[[], int]) -> int:
         return 130
 
 
+def warn(prog: str, message: str) -> None:
+    """Print one warning line ``prog: warning: message`` on stderr."""
+    print(f"{prog}: warning: {message}", file=sys.stderr)
+
+
+def check_outputs(outputs: Sequence[Output], inputs: dict[str, str | Path | None]) -> None:
+    """Check every requested output before any work; no two may be the same file.
+
+    Args:
+        outputs: ``(option, path or None, formats or None)`` per output option; None (not
+            asked for, or standard output where the option allows ``-``) is skipped.
+        inputs: what the command reads, description -> path (None: not given).
+
+    Raises:
+        InputError: as :func:`panelbot.files.check_output_path`, or two outputs naming one
+            file.
+    """
+    seen: dict[Path, str] = {}
+    for option, path, formats in outputs:
+        if path is None:
+            continue
+        check_output_path(path, option, formats, inputs)
+        resolved = Path(path).resolve()
+        if resolved in seen:
+            raise InputError(f"{option} {path}: is also the {seen[resolved]} output")
+        seen[resolved] = option
+
+
 def parse_xacro_args(pairs: list[str]) -> dict[str, str]:
     """Turn ``NAME=VALUE`` strings into a mapping, rejecting malformed ones."""
     mapping = {}
@@ -68,12 +114,19 @@ def parse_xacro_args(pairs: list[str]) -> dict[str, str]:
     return mapping
 
 
-def add_model_arguments(parser, example: str = "payload=0.2") -> None:
-    """Add ``--model PATH`` and repeatable ``--arg NAME=VALUE`` (xacro arguments) to a parser.
+def add_model_arguments(
+    parser: argparse.ArgumentParser, example: str = "payload=0.2", *, refuse: bool = True
+) -> None:
+    """Add the model options every command that takes a robot shares.
+
+    ``--model PATH``, repeatable ``--arg NAME=VALUE`` (xacro arguments) and, for commands
+    that refuse an inconsistent model, ``--allow-inconsistent``.
 
     Args:
-        parser: an ``argparse.ArgumentParser``.
+        parser: the command's parser.
         example: an example xacro argument for the help text (masses in kg).
+        refuse: the command refuses a model failing the inertia check (every command but
+            the summary, which reports it).
     """
     parser.add_argument("--model", help="URDF or xacro file (default: the bundled arm)")
     parser.add_argument(
@@ -83,3 +136,118 @@ def add_model_arguments(parser, example: str = "payload=0.2") -> None:
         metavar="NAME=VALUE",
         help=f"xacro argument, e.g. {example} (kg); repeatable",
     )
+    if refuse:
+        parser.add_argument(
+            "--allow-inconsistent",
+            action="store_true",
+            help="use a model whose inertias fail the consistency check (see `panelbot`), "
+            "with a warning, instead of refusing it",
+        )
+
+
+def model_inputs(args: argparse.Namespace) -> dict[str, str | Path | None]:
+    """The files the model options read, for :func:`check_outputs` (description -> path)."""
+    from panelbot.model.loading import bundled_urdf_path, bundled_xacro_path
+
+    if args.model is not None:
+        return {"model": args.model}
+    return {"model": bundled_xacro_path(), "bundled URDF": bundled_urdf_path()}
+
+
+def xacro_arguments(args: argparse.Namespace, payload: float | None = None) -> dict[str, object]:
+    """The ``--arg`` xacro arguments, with ``--payload`` [kg] (if given) as ``payload``.
+
+    Raises:
+        InputError: a malformed ``--arg``, a payload below 0 or given twice.
+    """
+    mapping: dict[str, object] = dict(parse_xacro_args(args.arg))
+    if payload is not None:
+        _check_payload(payload, mapping)
+        mapping["payload"] = payload
+    return mapping
+
+
+def _check_payload(payload: float, xacro_args: dict[str, object]) -> None:
+    if not (math.isfinite(payload) and payload >= 0):
+        raise InputError(f"--payload {payload:g}: must be a mass >= 0 [kg]")
+    if "payload" in xacro_args:
+        raise InputError("give the payload once: --payload or --arg payload=..., not both")
+
+
+def model_text(prog: str, args: argparse.Namespace, xacro_args: dict[str, object]) -> str:
+    """The model's URDF text, checked for consistent inertias.
+
+    A model with an inertia failing :func:`panelbot.model.inertia.inertia_problems` is
+    refused, or with ``--allow-inconsistent`` used with one warning line per problem.
+
+    Args:
+        prog: program name for the warning lines.
+        args: parsed options of :func:`add_model_arguments`.
+        xacro_args: xacro arguments (:func:`xacro_arguments`).
+
+    Returns:
+        The expanded URDF text.
+
+    Raises:
+        ModelError: the model cannot be read, or is inconsistent without the option.
+    """
+    return _checked_text(prog, args, xacro_args)[0]
+
+
+def load_model(prog: str, args: argparse.Namespace, *, payload: float | None = None) -> Robot:
+    """Load the robot of the model options, after the consistency check of :func:`model_text`.
+
+    Args:
+        prog: program name for the warning lines.
+        args: parsed options of :func:`add_model_arguments`.
+        payload: ``--payload``, a point mass at ``tool0`` [kg], added by
+            :func:`panelbot.model.loading.load_robot` (the xacro's ``payload`` argument when
+            the model declares one, else a link at tool0); None (not given) or 0 for none.
+
+    Returns:
+        The :class:`~panelbot.model.robot.Robot`. The loader's warnings are printed as one
+        line each (those of the consistency check once).
+
+    Raises:
+        PanelbotError: bad options, an unreadable model, or an inconsistent one without
+            ``--allow-inconsistent``.
+    """
+    from panelbot.model.loading import load_robot
+
+    xacro_args = xacro_arguments(args)
+    options: dict[str, Any] = dict(xacro_args)  # xacro arguments are any objects
+    if payload is not None:
+        _check_payload(payload, xacro_args)
+        options["payload"] = payload
+    # Checked without the payload: a point mass passes the check, and the loader decides
+    # how to add it. The check comes first so that a refused model is never built.
+    reported = _checked_text(prog, args, xacro_args)[1]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = load_robot(args.model, **options)
+    for warning in caught:
+        if str(warning.message) not in reported:
+            warn(prog, str(warning.message))
+    return robot
+
+
+def _checked_text(
+    prog: str, args: argparse.Namespace, xacro_args: dict[str, object]
+) -> tuple[str, set[str]]:
+    """The URDF text and the warning lines printed about it (see :func:`model_text`)."""
+    from panelbot.model.inertia import inertia_problems
+    from panelbot.model.loading import description_path, urdf_text_for
+
+    text = urdf_text_for(args.model, **xacro_args)
+    source = description_path(args.model)
+    problems = inertia_problems(text)
+    if problems and not args.allow_inconsistent:
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise ModelError(
+            f"{source}: inconsistent model: {problems[0]}{more}; "
+            "give --allow-inconsistent to use it anyway"
+        )
+    messages = {f"{source}: {problem}" for problem in problems}
+    for problem in problems:
+        warn(prog, f"{source}: {problem}")
+    return text, messages

@@ -11,25 +11,45 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
 
-from panelbot.cli._common import EXIT_OK, run_cli
+from panelbot.cli._common import (
+    EXIT_OK,
+    PLOT_FORMATS,
+    add_model_arguments,
+    check_outputs,
+    load_model,
+    model_inputs,
+    run_cli,
+)
 from panelbot.exceptions import InputError
 from panelbot.files import atomic_output, atomic_path
 
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
+    from panelbot.singularity.sets import Sweep
+
 PROG = "panelbot-singularities"
-EPILOG = """example:
+#: Heatmap resolution (points per joint).
+HEATMAP_POINTS = 121
+#: Largest ``--grid`` N: each scanned joint evaluates SCAN_STARTS (6) lines of N points at
+#: once, about 2.6 kB per point (1e5 points: about 0.26 GB and 4 s per joint).
+MAX_GRID_POINTS = 100_000
+#: Largest ``--samples``: the samples are evaluated at once, about 0.4 kB each (1e6: 0.4 GB).
+MAX_SAMPLES = 1_000_000
+EPILOG = f"""example:
   panelbot-singularities --rows full --grid q2,q3,q5:91 --samples 5000 --seed 1 \\
       --json out/singular.json --plot out/singular.png
 
-joint keys are q1..qN in the model's joint order (as in the CSVs); angles are in rad."""
-#: Heatmap resolution (points per joint).
-HEATMAP_POINTS = 121
+joint keys are q1..qN in the model's joint order (as in the CSVs); angles are in rad.
+limits (memory): --grid N <= {MAX_GRID_POINTS:,} points per joint, --samples <= {MAX_SAMPLES:,}."""
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2
+    def error(self, message: str) -> NoReturn:  # one line, exit 2
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
@@ -41,36 +61,54 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--model", help="URDF or xacro file (default: the bundled panelbot arm)")
+    add_model_arguments(parser)
     parser.add_argument("--rows", choices=("full", "position", "orientation"), default="full")
     parser.add_argument(
         "--grid",
         default="all:73",
         metavar="JOINTS[:N]",
         help="joints scanned line by line over N grid points of their range, e.g. q3,q5:91 "
-        "(default all:73)",
+        f"(default all:73; 3 <= N <= {MAX_GRID_POINTS:,})",
     )
-    parser.add_argument("--samples", type=int, default=2000, help="random configurations")
-    parser.add_argument("--seed", type=int, default=0, help="seed of every random draw")
+    parser.add_argument(
+        "--samples",
+        type=int,
+        default=2000,
+        help=f"random configurations (default 2000; at most {MAX_SAMPLES:,})",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of every random draw (>= 0)")
     parser.add_argument(
         "--tolerance", type=float, default=1e-6, help="σmin below this is singular (default 1e-6)"
     )
     parser.add_argument("--within-limits", action="store_true", help="sample inside joint limits")
     parser.add_argument("--no-symbolic", action="store_true", help="skip the sympy determinant")
     parser.add_argument("--json", metavar="FILE", help="write the sets as JSON")
-    parser.add_argument("--plot", metavar="FILE", help="write manipulability heatmaps (PNG)")
+    parser.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="write manipulability heatmaps; format from extension: " + ", ".join(PLOT_FORMATS),
+    )
     return parser
 
 
-def parse_grid(text: str, n: int) -> tuple[list[int], int]:
-    """Parse ``JOINTS[:N]`` (``all`` or ``q2,q3``) into 0-based joints and points per joint."""
-    joints_text, _, points_text = text.partition(":")
+def grid_points(text: str) -> int:
+    """The N of ``JOINTS[:N]`` (73 when absent), checked against 3 and :data:`MAX_GRID_POINTS`."""
+    points_text = text.partition(":")[2]
     try:
         points = int(points_text) if points_text else 73
     except ValueError:
         raise InputError(f"--grid: N must be an integer, got {points_text!r}") from None
-    if points < 3:
-        raise InputError(f"--grid: need at least 3 points per joint, got {points}")
+    if not 3 <= points <= MAX_GRID_POINTS:
+        raise InputError(
+            f"--grid: N must be from 3 to {MAX_GRID_POINTS:,} points per joint, got {points:,}"
+        )
+    return points
+
+
+def parse_grid(text: str, n: int) -> tuple[list[int], int]:
+    """Parse ``JOINTS[:N]`` (``all`` or ``q2,q3``) into 0-based joints and points per joint."""
+    points = grid_points(text)
+    joints_text = text.partition(":")[0]
     if joints_text in ("", "all"):
         return list(range(n)), points
     joints = []
@@ -82,9 +120,9 @@ def parse_grid(text: str, n: int) -> tuple[list[int], int]:
     return joints, points
 
 
-def grouped_sets(sweep) -> list[dict]:
+def grouped_sets(sweep: Sweep) -> list[dict[str, Any]]:
     """JSON entries: sets that fix the same single joint with the same lost motion are merged."""
-    entries: list[dict] = []
+    entries: list[dict[str, Any]] = []
     for s in sweep.sets:
         keys = [f"q{k + 1}" for k in s.joints]
         for entry in entries:
@@ -106,7 +144,7 @@ def grouped_sets(sweep) -> list[dict]:
     return entries
 
 
-def _symbolic(robot, rows: str) -> str | None:
+def _symbolic(robot: Robot, rows: str) -> str | None:
     try:
         import sympy  # noqa: F401
     except ImportError:
@@ -118,7 +156,7 @@ def _symbolic(robot, rows: str) -> str | None:
     )
 
 
-def _progress_bar():
+def _progress_bar() -> Callable[[int, int], None] | None:
     if not sys.stderr.isatty():
         return None
 
@@ -135,7 +173,7 @@ def _progress_bar():
     return show
 
 
-def _plot(robot, sweep, path) -> None:
+def _plot(robot: Robot, sweep: Sweep, path: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -174,15 +212,24 @@ def _plot(robot, sweep, path) -> None:
         figure.savefig(temporary, dpi=100)
 
 
-def _run(args) -> int:
-    import panelbot
-    from panelbot.singularity.sets import sweep as run_sweep
-
-    if args.samples < 1:
-        raise InputError(f"--samples must be at least 1, got {args.samples}")
+def _check_options(args: argparse.Namespace) -> None:
+    """Every option that needs no model, before any work."""
+    outputs = [("--json", args.json, None), ("--plot", args.plot, PLOT_FORMATS)]
+    check_outputs(outputs, model_inputs(args))
+    grid_points(args.grid)
+    if not 1 <= args.samples <= MAX_SAMPLES:
+        raise InputError(f"--samples must be from 1 to {MAX_SAMPLES:,}, got {args.samples:,}")
+    if args.seed < 0:
+        raise InputError(f"--seed must be >= 0, got {args.seed}")
     if not args.tolerance > 0:
         raise InputError(f"--tolerance must be positive, got {args.tolerance}")
-    robot = panelbot.load_robot(args.model)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from panelbot.singularity.sets import sweep as run_sweep
+
+    _check_options(args)
+    robot = load_model(PROG, args)
     joints, points = parse_grid(args.grid, robot.nv)
     formula = None if args.no_symbolic else _symbolic(robot, args.rows)
     result = run_sweep(
@@ -238,4 +285,7 @@ def main(argv: list[str] | None = None) -> int:
     return run_cli(PROG, lambda: _run(args))
 
 
-__all__ = ["build_parser", "main"]
+__all__ = ["MAX_GRID_POINTS", "MAX_SAMPLES", "build_parser", "main", "parse_grid"]
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -25,7 +25,7 @@ EPILOG = """examples:
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of ``panelbot``."""
     parser = new_parser(PROG, __doc__, EPILOG)
-    add_model_arguments(parser)
+    add_model_arguments(parser, refuse=False)  # it reports an inconsistent model
     return parser
 
 

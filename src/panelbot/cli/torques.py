@@ -13,13 +13,24 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
 
-from panelbot.cli._common import EXIT_CHECK_FAILED, EXIT_OK, new_parser, run_cli
-from panelbot.drives.motor_check import format_table
+from panelbot.cli._common import (
+    EXIT_CHECK_FAILED,
+    EXIT_OK,
+    PLOT_FORMATS,
+    add_model_arguments,
+    check_outputs,
+    load_model,
+    model_inputs,
+    new_parser,
+    run_cli,
+    warn,
+)
+from panelbot.drives.motor_check import JointResult, format_table
 from panelbot.drives.motors import load_motors
 from panelbot.drives.torque_job import (
     DEFAULT_SINGULAR_TOL,
@@ -27,14 +38,16 @@ from panelbot.drives.torque_job import (
     check_joints,
     joint_rates,
     link_efforts,
-    load_model,
     singular_samples,
 )
 from panelbot.exceptions import InputError
 from panelbot.files import atomic_output
 from panelbot.physics import DEFAULT_GRAVITY
-from panelbot.plots.torques import FORMATS, plot_torques
-from panelbot.trajectory.csv_io import read_trajectory, write_columns
+from panelbot.plots.torques import plot_torques
+from panelbot.trajectory.csv_io import Trajectory, read_trajectory, write_columns
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 PROG = "panelbot-torques"
 EPILOG = """\
@@ -53,13 +66,13 @@ def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of ``panelbot-torques``."""
     parser = new_parser(PROG, __doc__, EPILOG)
     parser.add_argument("trajectory", help="trajectory CSV: t [s], q1..qN [m or rad], ...")
-    parser.add_argument("--model", help="URDF or xacro file (default: the bundled arm)")
+    add_model_arguments(parser)
     parser.add_argument(
         "--payload",
         type=float,
-        default=0.0,
         metavar="KG",
-        help="point mass at tool0 [kg] (default 0)",
+        help="point mass at tool0 [kg] (default 0); the xacro argument payload when the "
+        "model declares one",
     )
     parser.add_argument(
         "--gravity",
@@ -75,7 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--out", metavar="FILE", help="CSV t,tau1..tauN ('-' for stdout)")
     parser.add_argument(
-        "--plot", metavar="FILE", help="plot, format from extension: " + ", ".join(FORMATS)
+        "--plot", metavar="FILE", help="plot, format from extension: " + ", ".join(PLOT_FORMATS)
     )
     parser.add_argument(
         "--motors", metavar="FILE", help="motors TOML (default: the bundled NEMA-23/34/17 set)"
@@ -108,10 +121,6 @@ def main(argv: list[str] | None = None) -> int:
     return run_cli(PROG, lambda: _run(args))
 
 
-def _warn(message: str) -> None:
-    print(f"{PROG}: warning: {message}", file=sys.stderr)
-
-
 def _parse_gravity(text: str) -> np.ndarray:
     try:
         values = np.array([float(part) for part in text.split(",")])
@@ -123,22 +132,15 @@ def _parse_gravity(text: str) -> np.ndarray:
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    source = Path(args.trajectory).resolve()
-    for option, value in (("--out", args.out), ("--plot", args.plot)):
-        if value is None or value == "-" and option == "--out":
-            continue
-        path = Path(value)
-        if path.resolve() == source:
-            raise InputError(f"{option} {value}: would overwrite the input trajectory")
-        if not (path.parent if str(path.parent) else Path(".")).is_dir():
-            raise InputError(f"{option} {value}: folder {path.parent} does not exist")
-    if args.plot is not None and Path(args.plot).suffix.lower() not in FORMATS:
-        raise InputError(f"--plot {args.plot}: format must be one of {', '.join(FORMATS)}")
-    if args.out == "-" and args.plot == "-":
-        raise InputError("--plot cannot be '-'")
+    inputs = {"trajectory": args.trajectory, "motors file": args.motors, **model_inputs(args)}
+    outputs = [
+        ("--out", None if args.out == "-" else args.out, None),
+        ("--plot", args.plot, PLOT_FORMATS),
+    ]
+    check_outputs(outputs, inputs)
 
 
-def _position_limits(robot, trajectory, strict: bool) -> int:
+def _position_limits(robot: Robot, trajectory: Trajectory, strict: bool) -> int:
     """Warn (or fail with ``strict``) on positions outside the URDF limits; count joints."""
     count = 0
     for i, name in enumerate(robot.joint_names):
@@ -155,7 +157,7 @@ def _position_limits(robot, trajectory, strict: bool) -> int:
         )
         if strict:
             raise InputError(message)
-        _warn(message)
+        warn(PROG, message)
         count += 1
     return count
 
@@ -163,16 +165,10 @@ def _position_limits(robot, trajectory, strict: bool) -> int:
 def _run(args: argparse.Namespace) -> int:
     _check_outputs(args)
     gravity = _parse_gravity(args.gravity)
-    if not (math.isfinite(args.payload) and args.payload >= 0):
-        raise InputError(f"--payload: expected a mass >= 0 [kg], got {args.payload!r}")
     if not (math.isfinite(args.singular_tol) and args.singular_tol >= 0):
         raise InputError(f"--singular-tol: expected a number >= 0, got {args.singular_tol!r}")
     drives = load_motors(args.motors)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        robot = load_model(args.model, args.payload)
-    for warning in caught:
-        _warn(str(warning.message))
+    robot = load_model(PROG, args, payload=args.payload)
     drives = attach_drives(robot, drives, args.motors is not None, args.motors or "motors")
     prismatic = [kind == "prismatic" for kind in robot.joint_types]
     trajectory = read_trajectory(
@@ -191,7 +187,7 @@ def _run(args: argparse.Namespace) -> int:
     t = trajectory.t
     print(
         f"{trajectory.source}: {t.size} samples, t = {t[0]:.6g} … {t[-1]:.6g} s; {how}; "
-        f"backend {args.backend}; payload {args.payload:g} kg",
+        f"backend {args.backend}; payload {_payload_text(args)} kg",
         file=report,
     )
     print(format_table(results), end="", file=report)
@@ -220,7 +216,20 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_CHECK_FAILED if args.check and failed else EXIT_OK
 
 
-def _summary_lines(results, singular, t: np.ndarray, stream) -> None:
+def _payload_text(args: argparse.Namespace) -> str:
+    """The payload [kg] as given, by ``--payload`` or ``--arg payload=...``, for the report."""
+    if args.payload is not None:
+        return f"{args.payload:g}"
+    given = [pair.partition("=")[2] for pair in args.arg if pair.startswith("payload=")]
+    return given[-1] if given else "0"
+
+
+def _summary_lines(
+    results: list[JointResult],
+    singular: tuple[int, int, float] | None,
+    t: np.ndarray,
+    stream: TextIO,
+) -> None:
     for r in results:
         unit, rate = ("N", "m/s") if r.linear else ("N·m", "rad/s")
         if r.effort_exceeded:

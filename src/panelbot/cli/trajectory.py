@@ -10,13 +10,30 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from panelbot.cli._common import EXIT_CHECK_FAILED, EXIT_OK, new_parser, run_cli
+from panelbot.cli._common import (
+    EXIT_CHECK_FAILED,
+    EXIT_OK,
+    PLOT_FORMATS,
+    Output,
+    add_model_arguments,
+    check_outputs,
+    load_model,
+    model_inputs,
+    new_parser,
+    run_cli,
+)
 from panelbot.exceptions import InputError
 from panelbot.files import atomic_output, atomic_path
 from panelbot.ik import solver as ik
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
+    from panelbot.trajectory.quintic import JointPath
+    from panelbot.trajectory.task_file import Task
 
 PROG = "panelbot-trajectory"
 EPILOG = """example:
@@ -36,11 +53,16 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="stretch segment durations until the URDF velocity limits hold",
     )
-    parser.add_argument("--picture", metavar="FILE", help="also draw the arm along the path")
+    parser.add_argument(
+        "--picture",
+        metavar="FILE",
+        help="also draw the arm along the path; format from extension: " + ", ".join(PLOT_FORMATS),
+    )
+    add_model_arguments(parser, example="link2_mass=4.5")
     return parser
 
 
-def plan(task, robot):
+def plan(task: Task, robot: Robot) -> tuple[JointPath, np.ndarray]:
     """Resolve a task's via points and join them (see :mod:`panelbot.trajectory.quintic`)."""
     from panelbot.trajectory.cartesian import resolve_vias
     from panelbot.trajectory.quintic import quintic_path
@@ -53,12 +75,16 @@ def plan(task, robot):
 
 
 def _run(args: argparse.Namespace) -> int:
-    import panelbot
     from panelbot.trajectory.csv_io import write_columns
     from panelbot.trajectory.quintic import scale_to_limits, velocity_ratio
     from panelbot.trajectory.task_file import load_task
 
-    robot = panelbot.load_robot()
+    outputs: list[Output] = [
+        ("-o", args.output, None),
+        ("--picture", args.picture, PLOT_FORMATS),
+    ]
+    check_outputs(outputs, {"task file": args.task, **model_inputs(args)})
+    robot = load_model(PROG, args)
     task = load_task(args.task, robot.nq)
     if task.frame not in robot.frame_names:
         raise InputError(f"{task.source}: task.frame: unknown frame {task.frame!r}")
@@ -98,3 +124,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run ``panelbot-trajectory``; returns the exit status (0 ok, 1 limits, 2 error)."""
     args = build_parser().parse_args(argv)
     return run_cli(PROG, lambda: _run(args))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

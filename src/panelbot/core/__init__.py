@@ -1,1 +1,42 @@
-"""panelbot.core."""
+"""panelbot.core: the multibody model, rotations, and batched kinematics and dynamics on it.
+
+Above the base modules, below :mod:`panelbot.model`. Modules:
+
+* :mod:`~panelbot.core.multibody`: :class:`MultibodyModel` and :class:`Frame`, what the
+  algorithms read;
+* :mod:`~panelbot.core.rotations`: SO(3) helpers;
+* :mod:`~panelbot.core.kinematics`: pose and Jacobian of a frame, poses of every body;
+* :mod:`~panelbot.core.dynamics`: Newton–Euler inverse dynamics and the mass matrix;
+* private: ``_tape`` (recording component arithmetic), ``_compiler`` (compiling it to a
+  straight-line program, with a worked example) and ``_runner`` (replaying it on chunks).
+"""
+
+from panelbot.core.dynamics import mass_matrix, rnea
+from panelbot.core.kinematics import body_poses, forward_kinematics, frame_jacobian
+from panelbot.core.multibody import Frame, MultibodyModel
+from panelbot.core.rotations import (
+    exp3,
+    log3,
+    rot_z,
+    rotation_z_to,
+    rpy_matrix,
+    rpy_quaternion,
+    skew,
+)
+
+__all__ = [
+    "Frame",
+    "MultibodyModel",
+    "body_poses",
+    "exp3",
+    "forward_kinematics",
+    "frame_jacobian",
+    "log3",
+    "mass_matrix",
+    "rnea",
+    "rot_z",
+    "rotation_z_to",
+    "rpy_matrix",
+    "rpy_quaternion",
+    "skew",
+]

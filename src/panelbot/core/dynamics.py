@@ -23,15 +23,18 @@ chunk of samples, or a float constant). It runs once per model on a
 :class:`~panelbot.core._tape.Tape`, which records it with constants folded (joint rotations that
 permute axes, zero offsets, zero gravity components and, for the mass matrix, zero velocities
 and unit accelerations cost nothing); :mod:`panelbot.core._compiler` turns the record into a short
-list of ufunc calls replayed on every chunk of ``CHUNK`` samples into preallocated rows.
+list of ufunc calls that :mod:`panelbot.core._runner` replays on every chunk of ``CHUNK``
+samples into preallocated rows. Model constants (masses, offsets, inertias, gravity) go onto the
+tape as they are, numpy scalars included.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from panelbot.core._compiler import Program, angles, cached, run, run_on_angles
-from panelbot.core._tape import IDENTITY, Tape, snapped
+from panelbot.core._compiler import Program
+from panelbot.core._runner import ProgramStore, angles, cached, run, run_on_angles
+from panelbot.core._tape import IDENTITY, Cols, Tape, Term, Var, Vec, VecLike, snapped
 from panelbot.core.multibody import Frame, MultibodyModel
 
 #: Samples per chunk: the live rows of the program stay in L2 cache, and the ≈ 0.5 µs of
@@ -41,18 +44,29 @@ CHUNK = 4096
 #: Inertia entries below this fraction of the body's largest are rounding residue of merging
 #: fixed links, folded as exact zeros.
 INERTIA_SNAP = 1e-15
-ZERO = (0.0, 0.0, 0.0)
-_PROGRAMS: dict[int, tuple] = {}  # id(model) -> (weakref to the model, {key: Program})
+ZERO: Vec = (0.0, 0.0, 0.0)
+_PROGRAMS: ProgramStore = {}
+#: Per body ``(cos q, sin q, q, q̇, q̈)`` terms.
+Joint = tuple[Term, Term, Term, Term, Term]
+#: Per body None, or the external (force, moment) at its origin, body axes.
+Wrenches = list[tuple[Vec, Vec] | None]
 
 
-def _rnea_chunk(t: Tape, model: MultibodyModel, joint, minus_g, ext, armature) -> list:
+def _rnea_chunk(
+    t: Tape,
+    model: MultibodyModel,
+    joint: list[Joint],
+    minus_g: VecLike,
+    ext: Wrenches,
+    armature: np.ndarray,
+) -> list[Term]:
     """The Newton–Euler recursion on tape terms.
 
     Args:
         t: the tape.
         model: the multibody model.
         joint: per body ``(cos q, sin q, q, q̇, q̈)`` terms.
-        minus_g: ``−g`` in world axes, a vector of float terms [m/s²].
+        minus_g: ``−g`` in world axes, a constant vector [m/s²].
         ext: per body None, or the external (force, moment) at its origin, body axes.
         armature: (nv,) [kg or kg·m²].
 
@@ -61,13 +75,18 @@ def _rnea_chunk(t: Tape, model: MultibodyModel, joint, minus_g, ext, armature) -
     """
     nv, parent, prismatic = model.nv, model.parent, model.prismatic
     rot, pos = snapped(model.parent_R_body), snapped(model.parent_p_body)
-    w, wd, a, f, nm, origin = ([None] * nv for _ in range(6))
+    # Per body, filled outward (index i after its parent): ω, ω̇, a, f, n, origin in the parent.
+    w: list[Vec] = []
+    wd: list[Vec] = []
+    a: list[Vec] = []
+    f: list[Vec] = []
+    nm: list[Vec] = []
+    origin: list[VecLike] = []
     for i in range(nv):  # outward: velocities and accelerations, then each body's own wrench
         p = parent[i]
         c, s, q, qd, qdd = joint[i]
-        origin[i] = tuple(float(x) for x in pos[i])
-        if prismatic[i]:
-            origin[i] = t.v_add(origin[i], t.v_scale(q, tuple(rot[i][:, 2].tolist())))
+        origin.append(t.v_add(pos[i], t.v_scale(q, rot[i][:, 2])) if prismatic[i] else pos[i])
+        lin: VecLike
         if p < 0:  # parent is the world: at rest, accelerating at −g
             lin, w_in, wd_in = minus_g, ZERO, ZERO
         else:
@@ -85,21 +104,23 @@ def _rnea_chunk(t: Tape, model: MultibodyModel, joint, minus_g, ext, armature) -
             wd_i = t.v_add(t.v_rot_z_t(c, s, wd_in), t.cross(w_pi, (0.0, 0.0, qd)))
             wd_i = t.v_add(wd_i, (0.0, 0.0, qdd))
             a_i = t.v_rot_z_t(c, s, a_in)
-        w[i], wd[i], a[i] = w_i, wd_i, a_i
-        com = tuple(float(x) for x in model.com[i])
+        w.append(w_i)
+        wd.append(wd_i)
+        a.append(a_i)
+        com = model.com[i]
         inertia = snapped(model.inertia[i], INERTIA_SNAP * np.abs(model.inertia[i]).max())
         a_c = t.v_add(a_i, t.v_add(t.cross(wd_i, com), t.cross(w_i, t.cross(w_i, com))))
-        force = t.v_scale(float(model.mass[i]), a_c)
+        force = t.v_scale(model.mass[i], a_c)
         moment = t.v_add(t.apply(inertia, wd_i), t.cross(w_i, t.apply(inertia, w_i)))
         moment = t.v_add(moment, t.cross(com, force))
-        if ext[i] is not None:
-            force, moment = t.v_sub(force, ext[i][0]), t.v_sub(moment, ext[i][1])
-        f[i], nm[i] = force, moment
-    tau = [None] * nv
+        wrench = ext[i]
+        if wrench is not None:
+            force, moment = t.v_sub(force, wrench[0]), t.v_sub(moment, wrench[1])
+        f.append(force)
+        nm.append(moment)
+    tau: list[Term] = [0.0] * nv
     for i in range(nv - 1, -1, -1):  # inward: children were finished before their parent
-        tau[i] = t.add(
-            f[i][2] if prismatic[i] else nm[i][2], t.scale(float(armature[i]), joint[i][4])
-        )
+        tau[i] = t.add(f[i][2] if prismatic[i] else nm[i][2], t.scale(armature[i], joint[i][4]))
         p = parent[i]
         if p < 0:
             continue
@@ -113,14 +134,16 @@ def _rnea_chunk(t: Tape, model: MultibodyModel, joint, minus_g, ext, armature) -
     return tau
 
 
-def _external(t: Tape, model: MultibodyModel, joint, frames: tuple, first_input: int) -> list:
+def _external(
+    t: Tape, model: MultibodyModel, joint: list[Joint], frames: tuple[Frame, ...], first_input: int
+) -> Wrenches:
     """Per-body external wrenches at the body origin in body axes, from world-aligned inputs.
 
     Wrench ``e`` of ``frames`` is the 6 input rows from ``first_input + 6e`` (force, moment at
     the frame origin, world axes). Returns a list of None or (force, moment) per body.
     """
-    ext = [None] * model.nv
-    world_cols: dict[int, tuple] = {-1: IDENTITY}
+    ext: Wrenches = [None] * model.nv
+    world_cols: dict[int, Cols] = {-1: IDENTITY}
     needed = sorted({b for frame in frames for b in model.ancestors(frame.body)})
     for i in needed:  # world_R_body by columns, outward (parents come first)
         cols = t.mat_mat(world_cols[int(model.parent[i])], snapped(model.parent_R_body[i]))
@@ -130,11 +153,12 @@ def _external(t: Tape, model: MultibodyModel, joint, frames: tuple, first_input:
     for e, frame in enumerate(frames):
         if frame.body < 0:
             continue  # a wrench on the fixed root link moves nothing
-        rows = [(1.0, first_input + 6 * e + k) for k in range(6)]
-        cols = world_cols[frame.body]
-        force = tuple(t.dot(col, rows[:3]) for col in cols)  # world_R_bodyᵀ f
-        moment = tuple(t.dot(col, rows[3:]) for col in cols)
-        p_frame = tuple(float(x) for x in snapped(frame.body_T_frame[:3, 3]))
+        f_w = [Var(1.0, first_input + 6 * e + k) for k in range(3)]  # world axes
+        n_w = [Var(1.0, first_input + 6 * e + k) for k in range(3, 6)]
+        x, y, z = world_cols[frame.body]
+        force = (t.dot(x, f_w), t.dot(y, f_w), t.dot(z, f_w))  # world_R_bodyᵀ f
+        moment = (t.dot(x, n_w), t.dot(y, n_w), t.dot(z, n_w))
+        p_frame = snapped(frame.body_T_frame[:3, 3])
         moment = t.v_add(moment, t.cross(p_frame, force))  # moved to the body origin
         old = ext[frame.body]
         ext[frame.body] = (
@@ -143,21 +167,33 @@ def _external(t: Tape, model: MultibodyModel, joint, frames: tuple, first_input:
     return ext
 
 
-def _joint_terms(nv: int) -> list:
+def _joint_terms(nv: int) -> list[Joint]:
     """Per body ``(cos q, sin q, q, q̇, q̈)`` on input rows [cos; sin; q; q̇; q̈] (5·nv)."""
-    return [tuple((1.0, k * nv + i) for k in range(5)) for i in range(nv)]
+    return [
+        (
+            Var(1.0, i),
+            Var(1.0, nv + i),
+            Var(1.0, 2 * nv + i),
+            Var(1.0, 3 * nv + i),
+            Var(1.0, 4 * nv + i),
+        )
+        for i in range(nv)
+    ]
 
 
-def _record_rnea(model, gravity, armature, frames: tuple) -> tuple[Tape, list]:
+def _record_rnea(
+    model: MultibodyModel, gravity: np.ndarray, armature: np.ndarray, frames: tuple[Frame, ...]
+) -> tuple[Tape, list[Term]]:
     """Tape and τ terms of the recursion, inputs [cos q; sin q; q; q̇; q̈; wrenches]."""
     tape = Tape(5 * model.nv + 6 * len(frames))
     joint = _joint_terms(model.nv)
     ext = _external(tape, model, joint, frames, 5 * model.nv)
-    minus_g = tuple(float(-x) for x in gravity)
-    return tape, _rnea_chunk(tape, model, joint, minus_g, ext, armature)
+    return tape, _rnea_chunk(tape, model, joint, -gravity, ext, armature)
 
 
-def _rnea_program(model, gravity, armature, frames: tuple) -> Program:
+def _rnea_program(
+    model: MultibodyModel, gravity: np.ndarray, armature: np.ndarray, frames: tuple[Frame, ...]
+) -> Program:
     """The compiled recursion, cached with the model per gravity, armature and wrench frames."""
     key = ("rnea", gravity.tobytes(), armature.tobytes(), *(frame.key for frame in frames))
     return cached(
@@ -198,7 +234,7 @@ def rnea(
     prog = _rnea_program(model, gravity, armature, tuple(frame for frame, _ in f_ext))
     wrenches = [w for _, w in f_ext]
 
-    def fill(inputs, start, stop):
+    def fill(inputs: np.ndarray, start: int, stop: int) -> None:
         angles(q[start:stop], inputs, nv)
         inputs[3 * nv : 4 * nv] = qd[start:stop].T
         inputs[4 * nv : 5 * nv] = qdd[start:stop].T
@@ -209,13 +245,17 @@ def rnea(
 
 
 def _mass_program(model: MultibodyModel, armature: np.ndarray) -> Program:
-    def build():
+    """The compiled mass matrix, all nv columns, cached with the model per armature."""
+
+    def build() -> Program:
         nv = model.nv
         tape = Tape(3 * nv)
         cos_sin_q = _joint_terms(nv)
         cols = []
         for j in range(nv):  # column j: no gravity, at rest, unit acceleration of joint j
-            joint = [(*cos_sin_q[i][:3], 0.0, float(i == j)) for i in range(nv)]
+            joint: list[Joint] = [
+                (*cos_sin_q[i][:3], 0.0, 1.0 if i == j else 0.0) for i in range(nv)
+            ]
             cols.append(_rnea_chunk(tape, model, joint, ZERO, [None] * nv, armature))
         return Program(tape, [cols[max(r, c)][min(r, c)] for r in range(nv) for c in range(nv)])
 

@@ -6,12 +6,13 @@ independent of the tape (the energy identity of ``tests/core/test_dynamics.py`` 
 centres of mass), sample-major.
 
 The kinematic chain of a frame is evaluated once *symbolically* on a
-:class:`~panelbot.core._tape.Tape`: a variable term is a pair ``(k, v)``, a Python float ``k``
-times the row of samples number ``v``. Constants fold (exact 0 and ±1 cost nothing, nor does
-scaling by a link length), equal products are shared, unused ones are dropped, and what is left
-is compiled by :mod:`panelbot.core._compiler` to a short list of ufunc calls on rows of a scratch
-array, replayed on chunks of ``CHUNK`` samples with ``out=`` so no array is allocated in the
-loop. Inputs are ``[cos q; sin q; q]`` (:func:`panelbot.core._compiler.angles`).
+:class:`~panelbot.core._tape.Tape`: a variable term is a :class:`~panelbot.core._tape.Var`
+``(k, v)``, a float ``k`` times the row of samples number ``v``. Constants fold (exact 0 and ±1
+cost nothing, nor does scaling by a link length), equal products are shared, unused ones are
+dropped, and what is left is compiled by :mod:`panelbot.core._compiler` to a short list of
+ufunc calls on rows of a scratch array, replayed by :mod:`panelbot.core._runner` on chunks of
+``CHUNK`` samples with ``out=`` so no array is allocated in the loop. Inputs are
+``[cos q; sin q; q]`` (:func:`panelbot.core._runner.angles`).
 
 Columns of the Jacobian, with ``z_j`` the joint axis and ``d_j = p_frame − p_j`` (from the joint
 origin to the frame origin): revolute ``[z_j × d_j; z_j]``, prismatic ``[z_j; 0]``. For the
@@ -24,8 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from panelbot.core._compiler import Program, cached, run_on_angles
-from panelbot.core._tape import IDENTITY, Tape
+from panelbot.core._compiler import Program
+from panelbot.core._runner import ProgramStore, cached, run_on_angles
+from panelbot.core._tape import IDENTITY, Cols, Tape, Term, Var, Vec
 from panelbot.core.multibody import Frame, MultibodyModel
 from panelbot.exceptions import InputError
 
@@ -36,7 +38,9 @@ REFERENCES = ("world", "local")
 
 
 # -- the chain of one frame --------------------------------------------------------------------
-def _chain(tape: Tape, model: MultibodyModel, frame: Frame, local: bool):
+def _chain(
+    tape: Tape, model: MultibodyModel, frame: Frame, local: bool
+) -> tuple[dict[int, tuple[Vec, Vec]], Cols | None, Vec | None]:
     """Joint axes and joint-to-frame vectors of the joints that move ``frame``, and its pose.
 
     Returns:
@@ -44,9 +48,9 @@ def _chain(tape: Tape, model: MultibodyModel, frame: Frame, local: bool):
         rotation (columns) and position (None if ``local``).
     """
     nv = model.nv
-    cos, sin, q = ([(1.0, k * nv + i) for i in range(nv)] for k in range(3))
+    cos, sin, q = ([Var(1.0, k * nv + i) for i in range(nv)] for k in range(3))
     rot_bf, pos_bf = frame.body_T_frame[:3, :3], frame.body_T_frame[:3, 3]
-    axes = {}
+    axes: dict[int, tuple[Vec, Vec]] = {}
     if local:  # f_T_j = f_T_b · (b_T_p)⁻¹ · …, inward from the frame; p_frame = 0
         cols = tape.mat_mat(IDENTITY, rot_bf.T)
         d = tape.mat_vec(cols, pos_bf)  # minus the position of the joint origin
@@ -59,28 +63,32 @@ def _chain(tape: Tape, model: MultibodyModel, frame: Frame, local: bool):
             cols = tape.mat_mat(cols, model.parent_R_body[j].T)
             d = tape.v_add(d, tape.mat_vec(cols, model.parent_p_body[j]))
         return axes, None, None
-    cols, steps = IDENTITY, []  # steps: offsets between successive origins, and joint markers
+    cols = IDENTITY
+    steps: list[Vec | int] = []  # offsets between successive origins, and joint markers
+    z_axis: dict[int, Vec] = {}
     for j in reversed(model.ancestors(frame.body)):  # outward from the root
         steps.append(tape.mat_vec(cols, model.parent_p_body[j]))
         cols = tape.mat_mat(cols, model.parent_R_body[j])
         steps.append(j)
-        axes[j] = cols[2]
+        z_axis[j] = cols[2]
         if model.prismatic[j]:
             steps.append(tape.v_scale(q[j], cols[2]))
         else:
             cols = tape.rot_z(cols, cos[j], sin[j])
     steps.append(tape.mat_vec(cols, pos_bf))
-    offset = (0.0, 0.0, 0.0)
+    offset: Vec = (0.0, 0.0, 0.0)
+    past: dict[int, Vec] = {}
     for item in reversed(steps):  # d_j: the sum of the offsets past joint j
-        if type(item) is int:
-            axes[item] = (axes[item], offset)
+        if isinstance(item, int):
+            past[item] = offset
         else:
             offset = tape.v_add(offset, item)
+    axes = {j: (z, past[j]) for j, z in z_axis.items()}  # root first: the order of recording
     return axes, tape.mat_mat(cols, rot_bf), offset
 
 
 # -- compiled programs, cached per model -------------------------------------------------------
-_PROGRAMS: dict[int, tuple] = {}  # id(model) -> (weakref to the model, {key: Program})
+_PROGRAMS: ProgramStore = {}
 
 
 def program(model: MultibodyModel, frame: Frame, kind: str) -> Program:
@@ -93,13 +101,15 @@ def program(model: MultibodyModel, frame: Frame, kind: str) -> Program:
 
 
 def _compile(model: MultibodyModel, frame: Frame, kind: str) -> Program:
+    """Record the chain of ``frame``, compile its pose ("pose") or Jacobian ("world", "local")."""
     nv = model.nv
     tape = Tape(3 * nv)
     axes, rot, pos = _chain(tape, model, frame, local=kind == "local")
     if kind == "pose":
-        rows = [(*(rot[c][r] for c in range(3)), pos[r]) for r in range(3)]
-        return Program(tape, [t for row in rows for t in row] + [0.0, 0.0, 0.0, 1.0])
-    jac = [[0.0] * nv for _ in range(6)]
+        assert rot is not None and pos is not None
+        rows = [(rot[0][r], rot[1][r], rot[2][r], pos[r]) for r in range(3)]
+        return Program(tape, [t for row in rows for t in row] + [0, 0, 0, 1])
+    jac: list[list[Term]] = [[0.0] * nv for _ in range(6)]
     for j, (z, d) in axes.items():
         column = (*z, 0.0, 0.0, 0.0) if model.prismatic[j] else (*tape.cross(z, d), *z)
         for r in range(6):
@@ -107,7 +117,9 @@ def _compile(model: MultibodyModel, frame: Frame, kind: str) -> Program:
     return Program(tape, [t for row in jac for t in row])
 
 
-def evaluate(prog: Program, q: np.ndarray, out: np.ndarray, chunk: int | None = None):
+def evaluate(
+    prog: Program, q: np.ndarray, out: np.ndarray, chunk: int | None = None
+) -> np.ndarray:
     """Run a program on q [m or rad] (N, nv) into ``out`` (N, n_out), ``chunk`` at a time.
 
     Samples are independent: a sample's result does not depend on the chunking, bit for bit.
@@ -115,7 +127,7 @@ def evaluate(prog: Program, q: np.ndarray, out: np.ndarray, chunk: int | None = 
     return run_on_angles(prog, q, out, CHUNK if chunk is None else chunk)
 
 
-def _output(out, shape: tuple) -> np.ndarray:
+def _output(out: np.ndarray | None, shape: tuple[int, ...]) -> np.ndarray:
     if out is None:
         return np.empty(shape)
     if out.shape != shape or out.dtype != np.float64 or not out.flags.c_contiguous:

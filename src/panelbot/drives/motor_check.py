@@ -5,9 +5,11 @@ Which torque is which (no double counting):
 * **link-side effort** τ [N·m or N]: the torque (force) the transmission output applies to
   the link, i.e. rigid-body inverse dynamics *without* rotor inertia. It is what the CSV
   output holds and what the URDF effort limit is compared with.
-* **reflected rotor inertia** (armature) J·r² [kg·m² or kg]: the core's ``armature``. The CLI
-  loads the model with it, so ``robot.rnea`` returns τ + J·r²·q̈; it then subtracts
-  J·r²·q̈ to get τ, and adds the rotor's own share once, on the motor side:
+* **reflected rotor inertia** (armature) J·r² [kg·m² or kg]: the core's ``armature``, set on
+  the robot from the motors file. It stays out of τ: the numpy backend runs the RNEA with
+  zero armature, and only the Pinocchio backend, whose model carries it, gets J·r²·q̈
+  subtracted (:func:`panelbot.drives.torque_job.link_efforts`). The rotor's own share is
+  added once, on the motor side:
 * **motor-side torque** τₘ = τ / (r·η) + J·r·q̈ [N·m], motor speed ωₘ = r·|q̇| [rad/s],
   compared with the pull-out torque interpolated at ωₘ (zero beyond the curve's last
   speed). η divides the load torque whatever the power flow's direction (conservative).
@@ -20,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -30,7 +32,9 @@ from panelbot.drives.motors import RPM, Drive
 RATIO_GRID = 1.01 ** np.arange(0, 464)
 
 
-def motor_torque(tau: np.ndarray, qdd: np.ndarray, drive: Drive, ratio: float | None = None):
+def motor_torque(
+    tau: np.ndarray, qdd: np.ndarray, drive: Drive, ratio: float | None = None
+) -> np.ndarray:
     """Required motor torque τ/(r·η) + J·r·q̈.
 
     Args:
@@ -149,7 +153,7 @@ def check_joint(
         The :class:`JointResult`.
     """
     size, rate = np.abs(tau), np.abs(qd)
-    base = dict(
+    base = JointResult(
         joint=joint,
         linear=linear,
         peak_effort=float(np.max(size)),
@@ -161,7 +165,7 @@ def check_joint(
         velocity_exceeded=int(np.count_nonzero(rate > velocity_limit)),
     )
     if drive is None:
-        return JointResult(**base)
+        return base
     tau_m = motor_torque(tau, qdd, drive)
     speed = motor_speed(qd, drive)
     available, margin = _margins(tau_m, speed, drive)
@@ -170,8 +174,8 @@ def check_joint(
         verdict = "FAIL speed"
     else:
         verdict = "PASS" if margin[worst] >= 0 else "FAIL torque"
-    return JointResult(
-        **base,
+    return replace(
+        base,
         drive=drive,
         peak_motor_torque=float(np.max(np.abs(tau_m))),
         peak_motor_speed=float(np.max(speed)),
@@ -190,7 +194,7 @@ def smallest_ratio(
     qd: np.ndarray,
     qdd: np.ndarray,
     drive: Drive,
-    grid: Sequence[float] = RATIO_GRID,
+    grid: Sequence[float] | np.ndarray = RATIO_GRID,
 ) -> float | None:
     """Smallest gear ratio of ``grid`` at which the motor passes at every sample.
 
@@ -214,7 +218,7 @@ def smallest_ratio(
     rate = np.abs(qd)
     top = drive.motor.curve_speed[-1]
 
-    def excess(ratio: float, rows) -> np.ndarray:
+    def excess(ratio: float, rows: list[int] | slice) -> np.ndarray:
         required = np.abs(load[rows] / ratio + inertial[rows] * ratio)
         speed = ratio * rate[rows]
         available = drive.motor.available_torque(speed)
@@ -261,7 +265,12 @@ def format_table(results: Sequence[JointResult]) -> str:
             )
             continue
         d = r.drive
-        ratio = f"{d.lead * 1000:g}mm" if d.linear else f"{d.ratio:g}"
+        if d.linear:
+            # load_motors sets a screw's lead; a Drive built in code may hold only r = 2π/lead.
+            lead = 2.0 * math.pi / d.ratio if d.lead is None else d.lead
+            ratio = f"{lead * 1000:g}mm"
+        else:
+            ratio = f"{d.ratio:g}"
         margin = f"{100 * r.margin:.1f}" if math.isfinite(r.margin) else "-inf"
         best = "-" if not d.geared else ("none" if r.min_ratio is None else f"{r.min_ratio:.3g}")
         row += (

@@ -20,9 +20,11 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Any, NoReturn, TypeGuard
 
 import numpy as np
 
@@ -38,6 +40,8 @@ _MOTOR_KEYS = {
     "pullout_torque_Nm",
 }
 _JOINT_KEYS = {"motor", "transmission", "ratio", "lead_m", "efficiency"}
+#: The error callback of :func:`parse_motors`: ``fail(key, message)`` raises an InputError.
+_Fail = Callable[[str, str], NoReturn]
 
 
 @dataclass(frozen=True)
@@ -140,7 +144,7 @@ def load_motors(path: str | Path | None = None) -> dict[str, Drive]:
     return parse_motors(document, str(path))
 
 
-def parse_motors(document: dict, source: str = "<motors>") -> dict[str, Drive]:
+def parse_motors(document: dict[str, Any], source: str = "<motors>") -> dict[str, Drive]:
     """Validate a parsed motors document (see the module docstring for the schema).
 
     Args:
@@ -151,7 +155,7 @@ def parse_motors(document: dict, source: str = "<motors>") -> dict[str, Drive]:
         Mapping joint name -> :class:`Drive`.
     """
 
-    def fail(key: str, message: str) -> None:
+    def fail(key: str, message: str) -> NoReturn:
         raise InputError(f"{source}: {key}: {message}")
 
     unknown = sorted(set(document) - {"motors", "joints"})
@@ -167,12 +171,19 @@ def parse_motors(document: dict, source: str = "<motors>") -> dict[str, Drive]:
     return drives
 
 
-def _is_real(value: object) -> bool:
+def _is_real(value: object) -> TypeGuard[int | float]:
     """Tell whether a TOML value is an integer or a float (TOML booleans are not numbers)."""
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
-def _number(entry: dict, key: str, where: str, fail, low: float = 0.0, high=math.inf) -> float:
+def _number(
+    entry: dict[str, Any],
+    key: str,
+    where: str,
+    fail: _Fail,
+    low: float = 0.0,
+    high: float = math.inf,
+) -> float:
     value = entry.get(key)
     if not _is_real(value):
         fail(f"{where}.{key}", f"must be a number, got {value!r}")
@@ -182,7 +193,7 @@ def _number(entry: dict, key: str, where: str, fail, low: float = 0.0, high=math
     return float(value)
 
 
-def _check_keys(entry: object, allowed: set[str], where: str, fail) -> None:
+def _check_keys(entry: object, allowed: set[str], where: str, fail: _Fail) -> None:
     if not isinstance(entry, dict):
         fail(where, "must be a table")
     extra = sorted(set(entry) - allowed)
@@ -190,7 +201,7 @@ def _check_keys(entry: object, allowed: set[str], where: str, fail) -> None:
         fail(f"{where}.{extra[0]}", f"unknown key (allowed: {', '.join(sorted(allowed))})")
 
 
-def _motor(name: str, entry: dict, fail) -> Motor:
+def _motor(name: str, entry: dict[str, Any], fail: _Fail) -> Motor:
     where = f"motors.{name}"
     _check_keys(entry, _MOTOR_KEYS, where, fail)
     for key in sorted(_MOTOR_KEYS - {"description"}):
@@ -224,7 +235,7 @@ def _motor(name: str, entry: dict, fail) -> Motor:
     )
 
 
-def _drive(joint: str, entry: dict, motors: dict[str, Motor], fail) -> Drive:
+def _drive(joint: str, entry: dict[str, Any], motors: dict[str, Motor], fail: _Fail) -> Drive:
     where = f"joints.{joint}"
     _check_keys(entry, _JOINT_KEYS, where, fail)
     motor = entry.get("motor")

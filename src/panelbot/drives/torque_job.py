@@ -14,7 +14,7 @@ The CLI (:mod:`panelbot.cli.torques`) parses and prints; the work is here:
 
 from __future__ import annotations
 
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,20 +24,22 @@ from panelbot.exceptions import InputError
 from panelbot.singularity.along import near_singular_along
 from panelbot.trajectory.derivatives import STENCIL, derive
 
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
+    from panelbot.trajectory.csv_io import Trajectory
+
 #: σmin of the tool0 world Jacobian (6 x nv; linear rows in m/rad) that counts as singular.
 DEFAULT_SINGULAR_TOL = 1e-3
 _CHUNK = 65536  # samples per inverse-dynamics call: bounded memory, cache-friendly
 
 
-def load_model(path: str | None, payload: float):
+def load_model(path: str | None, payload: float) -> Robot:
     """Load the robot, with a point-mass payload [kg] at ``tool0``.
-
-    A xacro file declaring a ``payload`` argument (the bundled arm) gets it as that
-    argument; otherwise a fixed child link of that mass is added to the URDF text at tool0.
 
     Args:
         path: URDF or xacro file, or None for the bundled arm.
-        payload: the point mass [kg], >= 0.
+        payload: the point mass [kg], >= 0; see :func:`panelbot.model.loading.load_robot`
+            (a xacro's ``payload`` argument when it declares one, else a link added at tool0).
 
     Returns:
         The :class:`~panelbot.model.robot.Robot`.
@@ -45,32 +47,14 @@ def load_model(path: str | None, payload: float):
     Raises:
         InputError: a payload on a model without a ``tool0`` link.
     """
-    from panelbot.model.loading import bundled_xacro_path, declared_xacro_args, load_robot
+    from panelbot.model.loading import load_robot
 
-    if payload == 0:
-        return load_robot(path)
-    source = bundled_xacro_path() if path is None else Path(path)
-    if source.suffix == ".xacro" and "payload" in declared_xacro_args(source):
-        return load_robot(path, payload=payload)
-    from panelbot.model.loading import urdf_text_for
-    from panelbot.model.robot import Robot
-    from panelbot.model.urdf import parse_urdf
-
-    text = urdf_text_for(path)
-    # the parsed tree, not the text: a link may be written with other quotes or spacing
-    if parse_urdf(text).find("link[@name='tool0']") is None:
-        raise InputError(f"{source}: --payload needs a link named tool0 in the model")
-    extra = (
-        f'<link name="panelbot_payload"><inertial><mass value="{payload!r}"/>'
-        '<inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>'
-        '<joint name="panelbot_payload_joint" type="fixed"><parent link="tool0"/>'
-        '<child link="panelbot_payload"/></joint></robot>'
-    )
-    head, _, tail = text.rpartition("</robot>")
-    return Robot.from_urdf_string(head + extra + tail, source=str(source))
+    return load_robot(path, payload=payload)
 
 
-def attach_drives(robot, drives: dict[str, Drive], explicit: bool, source: str) -> dict:
+def attach_drives(
+    robot: Robot, drives: dict[str, Drive], explicit: bool, source: str
+) -> dict[str, Drive]:
     """Keep the drives that fit the robot's joints and set ``robot.armature`` from them.
 
     Args:
@@ -99,13 +83,12 @@ def attach_drives(robot, drives: dict[str, Drive], explicit: bool, source: str) 
             raise InputError(f"{source}: joints.{joint}: {problem}")
         if not problem:
             chosen[joint] = drive
-    robot.armature = np.array(
-        [chosen[n].armature if n in chosen else 0.0 for n in robot.joint_names]
-    )
+    # through the Robot's validating setter; the joints without a drive get 0
+    robot.armature = {joint: drive.armature for joint, drive in chosen.items()}
     return chosen
 
 
-def joint_rates(trajectory) -> tuple[np.ndarray, np.ndarray, str]:
+def joint_rates(trajectory: Trajectory) -> tuple[np.ndarray, np.ndarray, str]:
     """Joint rates of a trajectory: from its file, or derived from its positions.
 
     Args:
@@ -118,7 +101,9 @@ def joint_rates(trajectory) -> tuple[np.ndarray, np.ndarray, str]:
     Raises:
         InputError: no rate columns and fewer samples than the derivative stencil needs.
     """
-    if trajectory.qd is not None:
+    if (
+        trajectory.qd is not None and trajectory.qdd is not None
+    ):  # the reader gives both or neither
         return trajectory.qd, trajectory.qdd, "q̇, q̈ from the file"
     if trajectory.t.shape[0] < STENCIL:
         raise InputError(
@@ -129,7 +114,14 @@ def joint_rates(trajectory) -> tuple[np.ndarray, np.ndarray, str]:
     return qd, qdd, f"q̇, q̈ derived ({STENCIL}-point Lagrange stencil)"
 
 
-def inverse_dynamics(robot, q, qd, qdd, gravity: np.ndarray, backend: str) -> np.ndarray:
+def inverse_dynamics(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    gravity: np.ndarray,
+    backend: str,
+) -> np.ndarray:
     """Joint efforts including ``robot.armature``, in chunks [N or N·m], shape (n, nv).
 
     Args:
@@ -154,7 +146,14 @@ def inverse_dynamics(robot, q, qd, qdd, gravity: np.ndarray, backend: str) -> np
     return tau
 
 
-def link_efforts(robot, q, qd, qdd, gravity: np.ndarray, backend: str) -> np.ndarray:
+def link_efforts(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    gravity: np.ndarray,
+    backend: str,
+) -> np.ndarray:
     """Link-side efforts: inverse dynamics without the rotor's share [N or N·m], (n, nv).
 
     Arguments as :func:`inverse_dynamics`; the rotor inertia belongs to the motor side only
@@ -169,7 +168,14 @@ def link_efforts(robot, q, qd, qdd, gravity: np.ndarray, backend: str) -> np.nda
     return tau
 
 
-def _numpy_rnea(robot, q, qd, qdd, gravity, armature) -> np.ndarray:
+def _numpy_rnea(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    gravity: np.ndarray,
+    armature: np.ndarray,
+) -> np.ndarray:
     """Run panelbot's RNEA in chunks into one joint-major result; return its (n, nv) view."""
     from panelbot.core.dynamics import rnea
 
@@ -181,7 +187,9 @@ def _numpy_rnea(robot, q, qd, qdd, gravity, armature) -> np.ndarray:
     return tau.T
 
 
-def check_joints(robot, tau, qd, qdd, drives: dict[str, Drive]) -> list[JointResult]:
+def check_joints(
+    robot: Robot, tau: np.ndarray, qd: np.ndarray, qdd: np.ndarray, drives: dict[str, Drive]
+) -> list[JointResult]:
     """Check every joint: URDF effort and velocity limits, and its motor (motor side).
 
     Args:
@@ -210,7 +218,7 @@ def check_joints(robot, tau, qd, qdd, drives: dict[str, Drive]) -> list[JointRes
     ]
 
 
-def singular_samples(robot, q: np.ndarray, tol: float):
+def singular_samples(robot: Robot, q: np.ndarray, tol: float) -> tuple[int, int, float] | None:
     """Count samples whose tool0 world Jacobian has σmin < ``tol`` (0 disables the check).
 
     σmin is σ_rank against the generic rank of the full rows (σ₆ for a six-joint arm), as

@@ -14,20 +14,30 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from panelbot.core.rotations import rot_z
 from panelbot.ik.nearest import nearest_branches
 from panelbot.ik.task import LIMIT_SLACK, within_limits
 
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
-def _rz(angle: np.ndarray) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    out = np.zeros((*np.shape(angle), 3, 3))
-    out[..., 0, 0], out[..., 0, 1], out[..., 1, 0], out[..., 1, 1] = c, -s, s, c
-    out[..., 2, 2] = 1.0
-    return out
-
+#: Largest gap [m] between the closed-form FK and ``robot.fk`` for a robot to count as having
+#: this structure: 1e6 times FK round-off (≈1e-15 m), so only a real difference of structure
+#: or geometry fails it (the branches it gives are only seeds, polished by DLS).
+GEOMETRY_CHECK_TOL = 1e-9
+#: Slack of the elbow's reach test on cos q3 [1]: a wrist point exactly at full stretch (or
+#: fold) may compute |cos q3| a rounding error above 1; such points are clipped, not refused.
+REACH_SLACK = 1e-12
+#: Yaw seeds of an approach target: an even grid over the turn, plus a fan about the wrist's
+#: bearing (±0.3 rad), where the only yaws reaching near the outer boundary lie.
+YAW_GRID_SEEDS = 8
+BEARING_FAN = 0.3
+BEARING_FAN_SEEDS = 5
 
 _RX90 = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 
@@ -55,7 +65,9 @@ class Geometry:
     base_xy: np.ndarray
 
     @classmethod
-    def from_robot(cls, robot, frame: str = "tool0", check_samples: int = 16) -> Geometry | None:
+    def from_robot(
+        cls, robot: Robot, frame: str = "tool0", check_samples: int = 16
+    ) -> Geometry | None:
         """Measure the parameters, then check the closed-form FK against ``robot.fk``.
 
         Args:
@@ -85,15 +97,15 @@ class Geometry:
         q = rng.uniform(
             np.maximum(robot.lower, -3), np.minimum(robot.upper, 3), (check_samples, robot.nq)
         )
-        if not np.allclose(geometry.fk(q), robot.fk(q, frame), atol=1e-9):
+        if not np.allclose(geometry.fk(q), robot.fk(q, frame), atol=GEOMETRY_CHECK_TOL):
             return None
         return geometry
 
-    def wrist_rotation(self, phi, q5, q6) -> np.ndarray:
+    def wrist_rotation(self, phi: ArrayLike, q5: ArrayLike, q6: ArrayLike) -> np.ndarray:
         """``world_R_tool`` from φ = q2 + q3 + q4, q5 and q6 [rad], shape (..., 3, 3)."""
-        return _rz(phi) @ _RX90 @ _rz(q5) @ _RX90.T @ _rz(q6) @ _RX90.T
+        return rot_z(phi) @ _RX90 @ rot_z(q5) @ _RX90.T @ rot_z(q6) @ _RX90.T
 
-    def fk(self, q: np.ndarray) -> np.ndarray:
+    def fk(self, q: ArrayLike) -> np.ndarray:
         """Tool pose ``world_T_tool`` (..., 4, 4) [m] from joints q [m, rad] (..., 6)."""
         q = np.asarray(q, dtype=float)
         phi2, phi3, phi = q[..., 1], q[..., 1] + q[..., 2], q[..., 1] + q[..., 2] + q[..., 3]
@@ -108,11 +120,13 @@ class Geometry:
         out[..., :3, 3] += self.tool * rot[..., :, 0]
         return out
 
-    def _arm(self, wrist: np.ndarray, phi: np.ndarray, wrist_q: tuple) -> np.ndarray:
+    def _arm(
+        self, wrist: np.ndarray, phi: np.ndarray, wrist_q: tuple[np.ndarray, np.ndarray]
+    ) -> np.ndarray:
         """Joint sets (..., 2, 6) (elbow ±) placing the wrist at ``wrist`` [m] with yaw φ."""
         r = wrist[..., :2] - self.base_xy - self.a4 * np.stack([np.cos(phi), np.sin(phi)], -1)
         c3 = (np.sum(r**2, -1) - self.a2**2 - self.a3**2) / (2 * self.a2 * self.a3)
-        c3 = np.where(np.abs(c3) <= 1 + 1e-12, np.clip(c3, -1, 1), np.nan)  # nan: out of reach
+        c3 = np.where(np.abs(c3) <= 1 + REACH_SLACK, np.clip(c3, -1, 1), np.nan)  # nan: no reach
         out = np.empty((*phi.shape, 2, 6))
         for k, sign in enumerate((1.0, -1.0)):
             q3 = sign * np.arccos(c3)
@@ -125,9 +139,10 @@ class Geometry:
             out[..., k, 4], out[..., k, 5] = wrist_q
         return out
 
-    def solve_pose(self, world_T_tool: np.ndarray) -> np.ndarray:
+    def solve_pose(self, world_T_tool: ArrayLike) -> np.ndarray:
         """Every branch for full poses (..., 4, 4) [m]: (..., 4, 6), NaN rows out of reach."""
-        rot = np.asarray(world_T_tool, dtype=float)[..., :3, :3] @ _RX90
+        world_T_tool = np.asarray(world_T_tool, dtype=float)
+        rot = world_T_tool[..., :3, :3] @ _RX90
         wrist = world_T_tool[..., :3, 3] - self.tool * world_T_tool[..., :3, 0]
         sin_beta = np.sqrt(np.clip(1.0 - rot[..., 2, 2] ** 2, 0.0, None))
         out = []
@@ -138,7 +153,9 @@ class Geometry:
             out.append(self._arm(wrist, phi, (q5, q6)))
         return np.concatenate(out, axis=-2)
 
-    def solve_approach(self, position, approach, phi) -> np.ndarray:
+    def solve_approach(
+        self, position: ArrayLike, approach: ArrayLike, phi: ArrayLike
+    ) -> np.ndarray:
         """Branches for a position [m] (..., 3), unit approach (..., 3) and yaw φ [rad] (...).
 
         Returns:
@@ -147,7 +164,7 @@ class Geometry:
         approach = np.asarray(approach, dtype=float)
         wrist = np.asarray(position, dtype=float) - self.tool * approach
         phi = np.asarray(phi, dtype=float)
-        b = np.einsum("...ji,...j->...i", _rz(phi), approach)  # approach in Rz(φ) axes
+        b = np.einsum("...ji,...j->...i", rot_z(phi), approach)  # approach in Rz(φ) axes
         q6a = np.arcsin(np.clip(b[..., 1], -1.0, 1.0))
         out = []
         for q6, sign in ((q6a, 1.0), (_wrap(np.pi - q6a), -1.0)):
@@ -156,7 +173,7 @@ class Geometry:
         return np.concatenate(out, axis=-2)
 
 
-def _reach_detail(geo: Geometry, robot, wrist: np.ndarray, approach_only: bool) -> str:
+def _reach_detail(geo: Geometry, robot: Robot, wrist: np.ndarray, approach_only: bool) -> str:
     lift = (robot.lower[0] + geo.height, robot.upper[0] + geo.height)
     if not lift[0] - LIMIT_SLACK <= wrist[2] <= lift[1] + LIMIT_SLACK:
         return f"wrist height {wrist[2]:.4f} m outside the lift's [{lift[0]:.3f}, {lift[1]:.3f}] m"
@@ -168,7 +185,7 @@ def _reach_detail(geo: Geometry, robot, wrist: np.ndarray, approach_only: bool) 
     return f"wrist point {radius:.4f} m from joint 2's axis: no elbow reaches it at this yaw"
 
 
-def _limits_detail(robot, candidates: np.ndarray) -> str:
+def _limits_detail(robot: Robot, candidates: np.ndarray) -> str:
     over = np.maximum(robot.lower - candidates, candidates - robot.upper)  # > 0: violated
     k = np.argmin(np.max(over, axis=1))
     names, q, lo, hi = robot.joint_names, candidates[k], robot.lower, robot.upper
@@ -182,7 +199,7 @@ def _limits_detail(robot, candidates: np.ndarray) -> str:
 _GEOMETRY_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def geometry_of(robot, frame: str = "tool0") -> Geometry | None:
+def geometry_of(robot: Robot, frame: str = "tool0") -> Geometry | None:
     """Return the robot's closed-form :class:`Geometry` (cached), or None if it has none."""
     cache = _GEOMETRY_CACHE.setdefault(robot, {})
     if frame not in cache:
@@ -190,7 +207,14 @@ def geometry_of(robot, frame: str = "tool0") -> Geometry | None:
     return cache[frame]
 
 
-def closed_form_seeds(geo: Geometry, robot, position, rotation, approach, q_ref):
+def closed_form_seeds(
+    geo: Geometry,
+    robot: Robot,
+    position: np.ndarray,
+    rotation: np.ndarray | None,
+    approach: np.ndarray | None,
+    q_ref: np.ndarray | None,
+) -> tuple[np.ndarray, tuple[str, str] | None]:
     """Closed-form branches of one target that lie within the joint limits.
 
     Args:
@@ -210,13 +234,18 @@ def closed_form_seeds(geo: Geometry, robot, position, rotation, approach, q_ref)
         pose = np.eye(4)
         pose[:3, :3], pose[:3, 3] = rotation, position
         branches, wrist = geo.solve_pose(pose), position - geo.tool * rotation[:, 0]
+    elif approach is None:
+        raise ValueError("closed_form_seeds needs a rotation or an approach")
     else:
         wrist = position - geo.tool * approach
         # an even grid of yaws, plus yaws about the wrist's bearing (the only ones that reach
         # near the outer boundary) and the reference's yaw
         bearing = np.arctan2(*(wrist[:2] - geo.base_xy)[::-1])
         phis = np.concatenate(
-            [np.linspace(-np.pi, np.pi, 8, endpoint=False), bearing + np.linspace(-0.3, 0.3, 5)]
+            [
+                np.linspace(-np.pi, np.pi, YAW_GRID_SEEDS, endpoint=False),
+                bearing + np.linspace(-BEARING_FAN, BEARING_FAN, BEARING_FAN_SEEDS),
+            ]
         )
         if q_ref is not None:
             phis = np.append(phis, np.sum(q_ref[1:4]))

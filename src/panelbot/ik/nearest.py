@@ -21,9 +21,23 @@ function with a non-zero slope, so rounding δ in the data moves it by about δ,
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-from panelbot.ik.task import error_norms, task_residual, within_limits, within_tolerance
+import numpy as np
+from numpy.typing import ArrayLike
+
+from panelbot.ik.task import (
+    DIVISION_GUARD,
+    error_norms,
+    task_residual,
+    within_limits,
+    within_tolerance,
+)
+
+if TYPE_CHECKING:
+    from panelbot.ik.closed_form import Geometry
+    from panelbot.model.robot import Robot
 
 #: Convergence of the null-space projection: largest remaining tangential step [m or rad].
 NULL_TOLERANCE = 1e-13
@@ -33,9 +47,14 @@ NULL_MAX_STEP = 0.2
 NULL_MAX_ITER = 100
 #: Yaw grid of the closed-form search (points over a full turn).
 YAW_GRID = 360
+#: The Illinois iteration stops when the bracket or its last step is below this relative
+#: width [1], two ulps of 1: the root of d_b' is then as exact as the slope's rounding allows.
+ROOT_TOLERANCE = 4e-16
 
 
-def branch_tangents(geo, position, approach, phi):
+def branch_tangents(
+    geo: Geometry, position: np.ndarray, approach: np.ndarray, phi: ArrayLike
+) -> tuple[np.ndarray, np.ndarray]:
     """Branches q_b(φ) and their tangents dq_b/dφ for a 5-DoF target.
 
     Args:
@@ -52,12 +71,14 @@ def branch_tangents(geo, position, approach, phi):
         return _branch_tangents(geo, position, approach, np.asarray(phi, dtype=float))
 
 
-def _branch_tangents(geo, position, approach, phi):
+def _branch_tangents(
+    geo: Geometry, position: np.ndarray, approach: np.ndarray, phi: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     q = geo.solve_approach(position, approach, phi)
     c, s = np.cos(phi), np.sin(phi)
     ax, ay, az = approach
     bx, by = c * ax + s * ay, -s * ax + c * ay  # approach in Rz(φ) axes; b' = (by, -bx, 0)
-    cos6 = np.maximum(bx**2 + az**2, 1e-300)
+    cos6 = np.maximum(bx**2 + az**2, DIVISION_GUARD)
     r = np.stack([position[0] - geo.tool * ax, position[1] - geo.tool * ay], -1) - geo.base_xy
     r = r - geo.a4 * np.stack([c, s], -1)
     dr = geo.a4 * np.stack([s, -c], -1)
@@ -75,14 +96,29 @@ def _branch_tangents(geo, position, approach, phi):
     return q, dq
 
 
-def _slope(geo, position, approach, q_ref, phi, branch):
+def _slope(
+    geo: Geometry,
+    position: np.ndarray,
+    approach: np.ndarray,
+    q_ref: np.ndarray,
+    phi: np.ndarray,
+    branch: np.ndarray,
+) -> np.ndarray:
     """d_b'(φ) of each branch b at its own yaw: (k,) from φ (k,) and branch indices (k,)."""
     q, dq = branch_tangents(geo, position, approach, phi)
     rows = np.arange(len(phi))
     return np.sum((q[rows, branch] - q_ref) * dq[rows, branch], -1)
 
 
-def nearest_branches(geo, position, approach, q_ref, lower, upper, grid=YAW_GRID):
+def nearest_branches(
+    geo: Geometry,
+    position: np.ndarray,
+    approach: np.ndarray,
+    q_ref: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    grid: int = YAW_GRID,
+) -> np.ndarray:
     """Per branch, the joint set nearest q_ref among the solutions within the limits.
 
     Args:
@@ -118,15 +154,17 @@ def nearest_branches(geo, position, approach, q_ref, lower, upper, grid=YAW_GRID
     return np.where(inside[:, None], out, fallback)
 
 
-def _illinois(f, a, b, max_iter=60):
+def _illinois(
+    f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray, max_iter: int = 60
+) -> np.ndarray:
     """Roots of f between a and b with f(a)·f(b) ≤ 0, vectorised; where a = b, a itself.
 
-    Stops when the bracket or the last step is within a few ulps of the root.
+    Stops when the bracket or the last step is within :data:`ROOT_TOLERANCE` of the root.
     """
     fa, fb = f(a), f(b)
     step = np.abs(b - a)
     for _ in range(max_iter):
-        tiny = 4e-16 * np.maximum(1.0, np.abs(b))
+        tiny = ROOT_TOLERANCE * np.maximum(1.0, np.abs(b))
         live = (np.abs(b - a) > tiny) & (step > tiny) & (fb != 0)
         if not np.any(live):
             break
@@ -138,7 +176,15 @@ def _illinois(f, a, b, max_iter=60):
     return b
 
 
-def project_nearest(robot, q, target, position, rotation=None, approach=None, frame="tool0"):
+def project_nearest(
+    robot: Robot,
+    q: np.ndarray,
+    target: np.ndarray,
+    position: np.ndarray,
+    rotation: np.ndarray | None = None,
+    approach: np.ndarray | None = None,
+    frame: str = "tool0",
+) -> tuple[np.ndarray, np.ndarray]:
     """Slide solutions along their solution set to the point nearest ``target``, locally.
 
     Rows whose task has no null space, or that do not converge in ``NULL_MAX_ITER``

@@ -1,1 +1,47 @@
-"""panelbot.model."""
+"""panelbot.model: robot descriptions (URDF, xacro) read into the :class:`Robot`.
+
+``urdf`` reads URDF elements, ``inertia`` checks rigid-body inertias, ``build`` makes the
+core's :class:`~panelbot.core.multibody.MultibodyModel`, ``loading`` finds, expands and
+loads description files, ``payload`` hangs a point mass from ``tool0``, ``robot`` is the
+:class:`Robot` API and ``summary`` describes a model for a person.
+"""
+
+from panelbot.model.build import MIMIC_POLICIES, parse_urdf
+from panelbot.model.inertia import (
+    InertiaCheck,
+    check_inertia,
+    check_urdf_inertias,
+    inertia_problems,
+)
+from panelbot.model.loading import (
+    ModelWarning,
+    bundled_urdf_path,
+    bundled_xacro_path,
+    declared_xacro_args,
+    load_robot,
+    render_xacro,
+    urdf_text_for,
+)
+from panelbot.model.payload import add_point_mass
+from panelbot.model.robot import ArmatureLike, Robot
+from panelbot.model.summary import model_summary
+
+__all__ = [
+    "MIMIC_POLICIES",
+    "ArmatureLike",
+    "InertiaCheck",
+    "ModelWarning",
+    "Robot",
+    "add_point_mass",
+    "bundled_urdf_path",
+    "bundled_xacro_path",
+    "check_inertia",
+    "check_urdf_inertias",
+    "declared_xacro_args",
+    "inertia_problems",
+    "load_robot",
+    "model_summary",
+    "parse_urdf",
+    "render_xacro",
+    "urdf_text_for",
+]

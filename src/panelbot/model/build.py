@@ -1,4 +1,8 @@
-"""Rigid multibody model built from URDF text (parsed with yourdfpy, not by Pinocchio).
+"""Rigid multibody model built from a parsed URDF (Pinocchio is never asked).
+
+The ``<robot>`` element comes from the ElementTree reader :mod:`panelbot.model.urdf`, which
+also turns every malformed number into a one-line error naming its link or joint; mesh files
+are never opened.
 
 One *body* per moving joint (revolute, continuous or prismatic). Links attached by fixed joints
 are merged into the body of their parent, the way Pinocchio merges them, and each keeps a
@@ -9,23 +13,48 @@ joint placement, so the recursions only rotate or slide about local z.
 Bodies are numbered in depth-first pre-order from the root link, visiting the child joints of
 a link sorted by joint name. That is the order urdfdom hands to Pinocchio, so
 ``model.joint_names == list(pin.buildModelFromXML(text).names[1:])`` (checked in the tests).
+
+Readings URDF leaves open: an ``<inertial>`` without a ``<mass value>`` adds nothing and one
+without an ``<inertia>`` is a point mass, as in Pinocchio; absent ``<inertia>`` entries are 0
+(urdfdom instead logs an error and zeroes the whole tensor); absent position limits are
+±inf (urdfdom: 0), absent velocity and effort limits inf.
 """
 
 from __future__ import annotations
 
-import io
 import xml.etree.ElementTree as ET
+from typing import NamedTuple
 
 import numpy as np
-import yourdfpy
 
 from panelbot.core.multibody import MOVING_TYPES, Frame, MultibodyModel
 from panelbot.core.rotations import rotation_z_to
 from panelbot.exceptions import ModelError
+from panelbot.model.inertia import urdf_inertia_tensor
+from panelbot.model.urdf import (
+    element_name,
+    joint_axis,
+    joint_end,
+    joint_limits,
+    number,
+    origin_pose,
+)
+
+__all__ = ["MIMIC_POLICIES", "parse_urdf"]
 
 #: What to do with ``<mimic>`` joints: refuse them, or model them as independent joints
 #: (what ``pin.buildModelFromXML`` does by default).
 MIMIC_POLICIES = ("refuse", "independent")
+
+
+class _Joint(NamedTuple):
+    """A URDF joint whose name, type and links have been checked."""
+
+    element: ET.Element
+    name: str
+    type: str
+    parent: str
+    child: str
 
 
 class _Accumulator:
@@ -53,20 +82,14 @@ def _parallel_axis(offset: np.ndarray) -> np.ndarray:
     return offset @ offset * np.eye(3) - np.outer(offset, offset)
 
 
-def _origin(matrix: np.ndarray | None) -> np.ndarray:
-    return np.eye(4) if matrix is None else np.asarray(matrix, dtype=float)
-
-
-def _limit(joint, attr: str, default: float) -> float:
-    value = None if joint.limit is None else getattr(joint.limit, attr)
-    return default if value is None else float(value)
-
-
-def parse_urdf(urdf_text: str, source: str = "<string>", mimic: str = "refuse") -> MultibodyModel:
-    """Build a :class:`MultibodyModel` from URDF text; mesh files are never opened.
+def parse_urdf(
+    urdf: str | ET.Element, source: str = "<string>", mimic: str = "refuse"
+) -> MultibodyModel:
+    """Build a :class:`MultibodyModel` from URDF text or its parsed ``<robot>`` element.
 
     Args:
-        urdf_text: the URDF XML (xacro already expanded).
+        urdf: the URDF XML (xacro already expanded), or the element :func:`ET.fromstring`
+            made of it (so that a caller who parsed it already does not parse it again).
         source: where the text came from, for error messages.
         mimic: "refuse" (default) raises on ``<mimic>``; "independent" models mimic joints as
             ordinary independent joints, like ``pin.buildModelFromXML`` without ``mimic=True``.
@@ -75,106 +98,156 @@ def parse_urdf(urdf_text: str, source: str = "<string>", mimic: str = "refuse") 
         The model.
 
     Raises:
-        ModelError: malformed URDF, floating/planar/mimic joints, several roots or a link
-            with two parent joints (a closed loop), each naming the joint or link.
+        ModelError: malformed URDF or numbers, floating/planar/mimic joints, several roots or
+            a link with two parent joints (a closed loop), each naming the joint or link.
     """
     if mimic not in MIMIC_POLICIES:
         raise ModelError(f"mimic must be one of {MIMIC_POLICIES}, got {mimic!r}")
-    try:  # yourdfpy silently "recovers" truncated XML, so check well-formedness first
-        ET.fromstring(urdf_text.encode("utf-8"))
-    except ET.ParseError as exc:
-        raise ModelError(f"{source}: cannot parse URDF: {exc}") from exc
+    if isinstance(urdf, str):
+        try:
+            urdf = ET.fromstring(urdf)
+        except ET.ParseError as exc:
+            raise ModelError(f"{source}: cannot parse URDF: {exc}") from None
     try:
-        urdf = yourdfpy.URDF.load(
-            io.BytesIO(urdf_text.encode("utf-8")),
-            build_scene_graph=False,
-            build_collision_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises many types; report them all the same way
-        raise ModelError(f"{source}: cannot parse URDF: {exc}") from exc
-    robot = urdf.robot
-    links = {link.name: link for link in robot.links}
-    parent_joint: dict[str, object] = {}
-    children: dict[str, list] = {name: [] for name in links}
-    for joint in robot.joints:
-        if joint.type not in (*MOVING_TYPES, "fixed"):
-            raise ModelError(f"{source}: joint {joint.name!r} has unsupported type {joint.type!r}")
-        if joint.mimic is not None and mimic == "refuse":
+        return _build(urdf, mimic)
+    except ModelError as error:
+        raise ModelError(f"{source}: {error}") from None
+
+
+def _read_tree(
+    root: ET.Element, mimic: str
+) -> tuple[str, dict[str, ET.Element], dict[str, list[_Joint]]]:
+    """Root link name, links by name and the child joints of each link sorted by name."""
+    links: dict[str, ET.Element] = {}
+    for link in root.findall("link"):
+        name = element_name(link)
+        if name in links:
+            raise ModelError(f"link {name!r} is defined twice")
+        links[name] = link
+    parent_joint: dict[str, _Joint] = {}
+    children: dict[str, list[_Joint]] = {name: [] for name in links}
+    joint_names: set[str] = set()
+    for element in root.findall("joint"):
+        name = element_name(element)
+        if name in joint_names:
+            raise ModelError(f"joint {name!r} is defined twice")
+        joint_names.add(name)
+        kind = element.get("type")
+        if kind not in (*MOVING_TYPES, "fixed"):
+            raise ModelError(f"joint {name!r} has unsupported type {kind!r}")
+        mimicked = element.find("mimic")
+        if mimicked is not None and mimic == "refuse":
             raise ModelError(
-                f"{source}: joint {joint.name!r} mimics {joint.mimic.joint!r}; "
+                f"joint {name!r} mimics {mimicked.get('joint')!r}; "
                 "mimic joints are not supported (pass mimic='independent' to model them "
                 "as independent joints)"
             )
+        parent, child = joint_end(element, "parent"), joint_end(element, "child")
+        joint = _Joint(element, name, str(kind), parent, child)
         for end in (joint.parent, joint.child):
             if end not in links:
-                raise ModelError(f"{source}: joint {joint.name!r} refers to unknown link {end!r}")
+                raise ModelError(f"joint {name!r} refers to unknown link {end!r}")
         if joint.child in parent_joint:
             raise ModelError(
-                f"{source}: joint {joint.name!r} gives link {joint.child!r} a second parent "
+                f"joint {name!r} gives link {joint.child!r} a second parent "
                 f"(first: {parent_joint[joint.child].name!r}); closed loops are not supported"
             )
         parent_joint[joint.child] = joint
         children[joint.parent].append(joint)
     roots = [name for name in links if name not in parent_joint]
     if len(roots) != 1:
-        raise ModelError(f"{source}: expected one root link, found {roots or 'none (a loop)'}")
-    root = roots[0]
+        raise ModelError(f"expected one root link, found {roots or 'none (a loop)'}")
+    for joints in children.values():
+        joints.sort(key=lambda j: j.name)
+    return roots[0], links, children
 
-    names, types, parents, rotations, positions = [], [], [], [], []
-    lower, upper, velocity, effort = [], [], [], []
+
+def _inertial(link: ET.Element) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """``(mass [kg], link_T_inertial (4, 4), tensor about the CoM [kg·m²])`` of a link."""
+    inertial = link.find("inertial")
+    if inertial is None:
+        return None
+    where = f"link {link.get('name')!r}"
+    mass = number(inertial.find("mass"), "value", where)
+    if mass is None:  # Pinocchio's parser, too, keeps nothing of it
+        return None
+    if not np.isfinite(mass):
+        raise ModelError(f"{where}: <mass value> is not finite")
+    return mass, origin_pose(inertial.find("origin"), where), urdf_inertia_tensor(inertial, where)
+
+
+def _build(root: ET.Element, mimic: str) -> MultibodyModel:
+    """The model of a ``<robot>`` element; messages do not name the source yet."""
+    if root.tag != "robot":
+        raise ModelError(f"cannot parse URDF: root element is <{root.tag}>, not <robot>")
+    if not root.get("name"):
+        raise ModelError("cannot parse URDF: <robot> has no name")
+    root_link, links, children = _read_tree(root, mimic)
+
+    names: list[str] = []
+    types: list[str] = []
+    parents: list[int] = []
+    rotations: list[np.ndarray] = []
+    positions: list[np.ndarray] = []
+    lower: list[float] = []
+    upper: list[float] = []
+    velocity: list[float] = []
+    effort: list[float] = []
     accumulators: list[_Accumulator] = []
     frames: dict[str, Frame] = {}
     joint_frames: dict[str, Frame] = {}
 
-    def visit(link_name: str, body: int, body_T_link: np.ndarray) -> None:
-        frames[link_name] = Frame(body, body_T_link)
-        inertial = links[link_name].inertial
-        if body >= 0 and inertial is not None and inertial.mass is not None:
-            body_T_inertial = body_T_link @ _origin(inertial.origin)
-            rot = body_T_inertial[:3, :3]
-            inertia = np.zeros((3, 3)) if inertial.inertia is None else inertial.inertia
-            accumulators[body].add(
-                float(inertial.mass), body_T_inertial[:3, 3], rot @ inertia @ rot.T
-            )
-        for joint in sorted(children[link_name], key=lambda j: j.name):
-            body_T_joint = body_T_link @ _origin(joint.origin)
+    # Depth-first pre-order with an explicit stack (no recursion limit on long chains):
+    # (joint reaching the link or None for the root, link, parent body, body_T_parent_link).
+    stack: list[tuple[_Joint | None, str, int, np.ndarray]] = [(None, root_link, -1, np.eye(4))]
+    while stack:
+        joint, link_name, body, body_T_link = stack.pop()
+        if joint is not None:
+            where = f"joint {joint.name!r}"
+            body_T_joint = body_T_link @ origin_pose(joint.element.find("origin"), where)
             if joint.type == "fixed":
                 joint_frames[joint.name] = Frame(body, body_T_joint)
-                visit(joint.child, body, body_T_joint)
-                continue
-            axis = np.array([1.0, 0.0, 0.0] if joint.axis is None else joint.axis, dtype=float)
-            if not np.linalg.norm(axis) > 0.0:
-                raise ModelError(f"{source}: joint {joint.name!r} has a zero axis")
-            align = rotation_z_to(axis)  # joint frame -> body frame (z along the axis)
-            index = len(names)
-            names.append(joint.name)
-            types.append(joint.type)
-            parents.append(body)
-            rotations.append(body_T_joint[:3, :3] @ align)
-            positions.append(body_T_joint[:3, 3].copy())
-            bounded = joint.type != "continuous" and joint.limit is not None
-            lower.append(_limit(joint, "lower", -np.inf) if bounded else -np.inf)
-            upper.append(_limit(joint, "upper", np.inf) if bounded else np.inf)
-            velocity.append(_limit(joint, "velocity", np.inf))
-            effort.append(_limit(joint, "effort", np.inf))
-            accumulators.append(_Accumulator())
-            body_T_child = np.eye(4)
-            body_T_child[:3, :3] = align.T
-            joint_frames[joint.name] = Frame(index, body_T_child)
-            visit(joint.child, index, body_T_child)
+                body_T_link = body_T_joint
+            else:
+                axis = joint_axis(joint.element)
+                if not np.linalg.norm(axis) > 0.0:
+                    raise ModelError(f"{where} has a zero axis")
+                align = rotation_z_to(axis)  # joint frame -> body frame (z along the axis)
+                names.append(joint.name)
+                types.append(joint.type)
+                parents.append(body)
+                rotations.append(body_T_joint[:3, :3] @ align)
+                positions.append(body_T_joint[:3, 3].copy())
+                limits = joint_limits(joint.element)
+                for column, value in zip((lower, upper, velocity, effort), limits, strict=True):
+                    column.append(value)
+                accumulators.append(_Accumulator())
+                body = len(names) - 1
+                body_T_link = np.eye(4)
+                body_T_link[:3, :3] = align.T
+                joint_frames[joint.name] = Frame(body, body_T_link)
+        frames[link_name] = Frame(body, body_T_link)
+        inertial = _inertial(links[link_name])
+        if body >= 0 and inertial is not None:  # the root link is the world: its mass is moot
+            mass, link_T_inertial, inertia = inertial
+            body_T_inertial = body_T_link @ link_T_inertial
+            rot = body_T_inertial[:3, :3]
+            accumulators[body].add(mass, body_T_inertial[:3, 3], rot @ inertia @ rot.T)
+        for child in reversed(children[link_name]):  # popped in name order
+            stack.append((child, child.child, body, body_T_link))
 
-    visit(root, -1, np.eye(4))
+    unreached = sorted(set(links) - set(frames))
+    if unreached:
+        raise ModelError(f"links {unreached} form a loop that the root link does not reach")
     for name, frame in joint_frames.items():
         frames.setdefault(name, frame)  # a link and a joint may share a name: the link wins
     if not names:
-        raise ModelError(f"{source}: no revolute, continuous or prismatic joint to model")
+        raise ModelError("no revolute, continuous or prismatic joint to model")
     coms, inertias = zip(*(acc.com_and_inertia() for acc in accumulators), strict=True)
     nv = len(names)
     return MultibodyModel(
-        name=robot.name,
-        root_link=root,
+        name=str(root.get("name")),
+        root_link=root_link,
         joint_names=tuple(names),
         joint_types=tuple(types),
         parent=np.array(parents, dtype=int),

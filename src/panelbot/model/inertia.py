@@ -14,12 +14,16 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from panelbot.exceptions import ModelError
+from panelbot.model.urdf import number, parse_urdf
 
 # Relative slack on the triangle inequality and symmetry: bodies that are exactly planar
 # (I1 + I2 = I3) are physical; the slack absorbs floating-point rounding only.
 RELATIVE_TOLERANCE = 1e-9
 #: The ``<inertia>`` attributes, in the order of :func:`inertia_matrix`'s arguments.
-_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
 
 
 @dataclass(frozen=True)
@@ -44,7 +48,9 @@ class InertiaCheck:
         return not self.problems
 
 
-def inertia_matrix(ixx: float, iyy: float, izz: float, ixy: float, ixz: float, iyz: float):
+def inertia_matrix(
+    ixx: float, iyy: float, izz: float, ixy: float, ixz: float, iyz: float
+) -> np.ndarray:
     """Build the 3×3 tensor from URDF entries (``ixy`` is the tensor entry, −∫xy dm).
 
     Args:
@@ -61,23 +67,33 @@ def inertia_matrix(ixx: float, iyy: float, izz: float, ixy: float, ixz: float, i
     return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], dtype=float)
 
 
-def urdf_inertia_tensor(inertial: ET.Element) -> np.ndarray:
+def urdf_inertia_tensor(inertial: ET.Element, where: str = "<inertial>") -> np.ndarray:
     """The 3×3 tensor of a URDF ``<inertial>`` (absent entries 0) [kg·m², inertial axes].
+
+    An absent ``<inertia>`` is a zero tensor (a point mass), as Pinocchio reads it.
 
     Args:
         inertial: a URDF ``<inertial>`` element.
+        where: its owner for messages, e.g. ``"link 'arm'"``.
 
     Returns:
         Symmetric array of shape (3, 3) about the centre of mass, in the axes of the
         inertial's ``<origin rpy>``.
+
+    Raises:
+        ModelError: naming ``where``, when an entry is not a finite number.
     """
     element = inertial.find("inertia")
-    return inertia_matrix(
-        *(0.0 if element is None else float(element.get(key, "0")) for key in _KEYS)
-    )
+    entries = []
+    for key in INERTIA_KEYS:
+        value = number(element, key, where)
+        if value is not None and not np.isfinite(value):
+            raise ModelError(f"{where}: <inertia {key}> is not finite")
+        entries.append(0.0 if value is None else value)
+    return inertia_matrix(*entries)
 
 
-def check_inertia(name: str, mass: float, tensor) -> InertiaCheck:
+def check_inertia(name: str, mass: float, tensor: ArrayLike) -> InertiaCheck:
     """Check one body's mass and tensor about its centre of mass.
 
     Args:
@@ -109,34 +125,46 @@ def check_inertia(name: str, mass: float, tensor) -> InertiaCheck:
             f"{principal[2]:.6g} kg·m² violate the triangle inequality: I1 + I2 falls "
             f"short of I3 by {shortfall:.3g} kg·m² ({100 * shortfall / principal[2]:.1f} % of I3)"
         )
-    return InertiaCheck(name, float(mass), tuple(float(p) for p in principal), tuple(problems))
+    low, mid, high = (float(p) for p in principal)
+    return InertiaCheck(name, float(mass), (low, mid, high), tuple(problems))
 
 
-def check_urdf_inertias(urdf_text: str) -> list[InertiaCheck]:
+def check_urdf_inertias(urdf: str | ET.Element) -> list[InertiaCheck]:
     """Check every link of a URDF that has an ``<inertial>`` with a non-zero tensor.
 
-    A zero tensor with positive mass is a point mass (e.g. a payload) and is accepted.
+    A zero tensor with positive mass is a point mass (e.g. a payload) and is accepted. An
+    ``<inertial>`` without a mass value counts as mass 0 (the dynamics model ignores it).
 
     Args:
-        urdf_text: URDF text.
+        urdf: URDF text, or its already parsed ``<robot>`` element.
 
     Returns:
         One verdict per checked link, in file order.
+
+    Raises:
+        ModelError: malformed XML, or a mass or tensor entry that is not a number, naming
+            the link.
     """
+    root = parse_urdf(urdf) if isinstance(urdf, str) else urdf
     checks = []
-    for link in ET.fromstring(urdf_text).iter("link"):
+    for link in root.iter("link"):
         inertial = link.find("inertial")
         if inertial is None:
             continue
-        mass_element = inertial.find("mass")
-        mass = float(mass_element.get("value", "0")) if mass_element is not None else 0.0
-        tensor = urdf_inertia_tensor(inertial)
+        where = f"link {link.get('name')!r}"
+        mass = number(inertial.find("mass"), "value", where)
+        mass = 0.0 if mass is None else mass
+        tensor = urdf_inertia_tensor(inertial, where)
         if not tensor.any() and mass > 0:
             continue
         checks.append(check_inertia(link.get("name", "?"), mass, tensor))
     return checks
 
 
-def inertia_problems(urdf_text: str) -> list[str]:
-    """Return every problem sentence of :func:`check_urdf_inertias` (empty: all physical)."""
-    return [problem for check in check_urdf_inertias(urdf_text) for problem in check.problems]
+def inertia_problems(urdf: str | ET.Element) -> list[str]:
+    """Return every problem sentence of :func:`check_urdf_inertias` (empty: all physical).
+
+    Args:
+        urdf: URDF text, or its already parsed ``<robot>`` element.
+    """
+    return [problem for check in check_urdf_inertias(urdf) for problem in check.problems]

@@ -14,16 +14,17 @@ import functools
 import os
 import re
 import warnings
-import xml.dom.minidom
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from panelbot.exceptions import ModelError
+from panelbot.exceptions import ModelError, PanelbotError
 from panelbot.files import read_text_file
+from panelbot.model.inertia import inertia_problems
+from panelbot.model.payload import TOOL_LINK, add_point_mass, payload_mass
 
 if TYPE_CHECKING:
-    from panelbot.model.robot import Robot
+    from panelbot.model.robot import ArmatureLike, Robot
 
 BUNDLED_XACRO_NAME = "panelbot.urdf.xacro"
 BUNDLED_URDF_NAME = "panelbot.urdf"
@@ -153,6 +154,13 @@ def urdf_text_for(path: str | os.PathLike[str] | None = None, **xacro_args: obje
     Returns:
         URDF text, checked to be well-formed XML with a ``<robot>`` root.
     """
+    return _description(path, **xacro_args)[1]
+
+
+def _description(
+    path: str | os.PathLike[str] | None, **xacro_args: object
+) -> tuple[Path, str, ET.Element]:
+    """``(source file, URDF text, its parsed <robot> element)`` of a robot description."""
     source = description_path(path)
     if not source.exists():
         raise ModelError(f"{source}: no such file")
@@ -166,15 +174,14 @@ def urdf_text_for(path: str | os.PathLike[str] | None = None, **xacro_args: obje
             names = ", ".join(sorted(xacro_args))
             raise ModelError(f"{source}: xacro arguments ({names}) given for a plain URDF")
         text = _read_text(source)
-    check_urdf_xml(text, source=str(source))
-    return text
+    return source, text, check_urdf_xml(text, source=str(source))
 
 
 def _current_bundled_urdf() -> Path | None:
     """The committed ``panelbot.urdf`` beside the bundled xacro, if not older than the xacro.
 
     It is the xacro's expansion with default arguments (``scripts/generate_urdf.py``; checked
-    by ``tests/test_panelbot_model.py``), so the bundled arm loads without running xacro.
+    by ``tests/model/test_panelbot_model.py``), so the bundled arm loads without running xacro.
     """
     xacro_path, urdf_path = bundled_xacro_path(), bundled_urdf_path()
     try:
@@ -184,12 +191,18 @@ def _current_bundled_urdf() -> Path | None:
     return urdf_path if fresh else None
 
 
-def check_urdf_xml(text: str, source: str = "<string>") -> None:
-    """Raise a one-line ModelError unless ``text`` is well-formed XML rooted at ``<robot>``.
+def check_urdf_xml(text: str, source: str = "<string>") -> ET.Element:
+    """Parse URDF text, checked to be well-formed XML rooted at ``<robot>``.
 
     Args:
         text: URDF text.
         source: file name used in the message.
+
+    Returns:
+        The ``<robot>`` element.
+
+    Raises:
+        ModelError: one line naming ``source``, when the text is not XML or not a URDF.
     """
     try:
         root = ET.fromstring(text)
@@ -197,20 +210,29 @@ def check_urdf_xml(text: str, source: str = "<string>") -> None:
         raise ModelError(f"{source}: malformed XML: {error}") from None
     if root.tag != "robot":
         raise ModelError(f"{source}: not a URDF: root element is <{root.tag}>, not <robot>")
+    return root
 
 
 def load_robot(
     path: str | os.PathLike[str] | None = None,
-    armature: object | None = None,
+    *,
+    armature: ArmatureLike | None = None,
+    payload: float = 0.0,
     **xacro_args: object,
 ) -> Robot:
     """Load a robot description into panelbot's own model.
 
+    The URDF text is parsed once; the inertia check (a :class:`ModelWarning` per problem)
+    and the model builder both read that parse.
+
     Args:
         path: ``.urdf`` or ``.xacro`` file; None for the bundled panelbot arm.
         armature: reflected rotor inertia per joint [kg for prismatic, kg·m² for revolute
-            joints], shape (nv,) or a scalar; None for zero.
-        **xacro_args: xacro arguments of the file, e.g. ``payload=0.2`` [kg] or
+            joints]: a scalar, nv values or a mapping joint name -> value; None for zero.
+        payload: a point mass at the ``tool0`` frame's origin [kg], >= 0. A xacro declaring
+            a ``payload`` argument (the bundled arm) gets it as that argument; any other
+            model gets a fixed child link of ``tool0`` with that mass. 0 adds nothing.
+        **xacro_args: xacro arguments of the file, e.g. ``link2_mass=4.5`` [kg] or
             ``correct_inertia=False`` for the bundled arm (robots/README.md lists them).
 
     Returns:
@@ -219,22 +241,43 @@ def load_robot(
     Raises:
         ModelError: missing file, malformed XML/URDF, unknown xacro argument or an
             unsupported construct, naming the file.
+        InputError: a payload that is not a finite mass >= 0, or one on a model without a
+            ``tool0`` link.
     """
-    from panelbot.model.inertia import inertia_problems
     from panelbot.model.robot import Robot
 
+    mass = payload_mass(payload)
     source = description_path(path)
-    text = urdf_text_for(path, **xacro_args)
-    for problem in inertia_problems(text):
+    as_argument = mass > 0 and _declares_payload(source)
+    if as_argument:
+        xacro_args["payload"] = mass
+    _, text, root = _description(path, **xacro_args)
+    if mass > 0 and not as_argument:
+        add_point_mass(root, TOOL_LINK, mass, source=str(source))
+        text = ET.tostring(root, encoding="unicode")  # the text Robot.to_pinocchio reads
+    try:
+        problems = inertia_problems(root)
+    except ModelError as error:  # a malformed number: name the file, as the builder does
+        raise ModelError(f"{source}: {error}") from None
+    for problem in problems:
         warnings.warn(f"{source}: {problem}", ModelWarning, stacklevel=2)
     try:
-        return Robot.from_urdf_string(text, source=str(source), armature=armature)
-    except ModelError:
+        return Robot.from_urdf_string(text, source=str(source), armature=armature, root=root)
+    except PanelbotError:
         raise
-    except Exception as error:  # a parser's own exception: keep it to one line
+    except Exception as error:  # a bug, not a user error: still one line naming the file
         raise ModelError(f"{source}: cannot build the model: {_one_line(error)}") from None
+
+
+def _declares_payload(source: Path) -> bool:
+    """True when ``source`` is a xacro file with a ``payload`` argument."""
+    return (
+        source.suffix == ".xacro" and source.is_file() and "payload" in declared_xacro_args(source)
+    )
 
 
 def pretty_xml(text: str) -> str:
     """Re-indent URDF text (used to compare generated files independent of whitespace)."""
+    import xml.dom.minidom  # here: only tests and scripts compare generated files
+
     return xml.dom.minidom.parseString(text).toprettyxml(indent="  ")

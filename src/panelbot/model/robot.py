@@ -6,9 +6,12 @@ leading shape; the columns of q are ``robot.joint_names``, Pinocchio's order for
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from panelbot.core import dynamics as dynamics
 from panelbot.core import kinematics as kinematics
@@ -17,7 +20,11 @@ from panelbot.exceptions import InputError, ModelError
 from panelbot.model.build import parse_urdf
 from panelbot.physics import DEFAULT_GRAVITY
 
-#: Standard gravity in world axes [m/s²], z up.
+__all__ = ["ArmatureLike", "Robot"]
+
+#: An armature as callers give it [kg or kg·m²]: one value for every joint, one per joint
+#: (nv,), or joint name -> value.
+ArmatureLike = ArrayLike | Mapping[str, float]
 
 
 class Robot:
@@ -27,18 +34,28 @@ class Robot:
         model: the parsed :class:`~panelbot.core.multibody.MultibodyModel`.
         urdf_text: the expanded URDF text the model was built from.
         source: where the text came from (a path, or "<string>").
-        armature: reflected rotor inertia per joint, (nv,) [kg or kg·m²].
     """
 
-    def __init__(self, model: MultibodyModel, urdf_text: str, source: str, armature=None):
+    def __init__(
+        self,
+        model: MultibodyModel,
+        urdf_text: str,
+        source: str,
+        armature: ArmatureLike | None = None,
+    ) -> None:
         self.model = model
         self.urdf_text = urdf_text
         self.source = source
-        self.armature = np.zeros(model.nv) if armature is None else self._armature_array(armature)
+        self.armature = armature
 
     @classmethod
     def from_urdf_string(
-        cls, urdf_text: str, source: str = "<string>", armature=None, mimic: str = "refuse"
+        cls,
+        urdf_text: str,
+        source: str = "<string>",
+        armature: ArmatureLike | None = None,
+        mimic: str = "refuse",
+        root: ET.Element | None = None,
     ) -> Robot:
         """Build a robot from URDF text (xacro already expanded).
 
@@ -48,6 +65,8 @@ class Robot:
             armature: reflected rotor inertia [kg or kg·m²]: a scalar, a sequence of nv values
                 or a mapping joint name -> value (missing joints get 0).
             mimic: "refuse" or "independent", see :func:`panelbot.model.build.parse_urdf`.
+            root: ``urdf_text`` already parsed (its ``<robot>`` element), so that it is not
+                parsed again; None to parse it here.
 
         Returns:
             The robot.
@@ -56,18 +75,38 @@ class Robot:
             ModelError: the URDF cannot be modelled (see :func:`parse_urdf`) or the armature
                 does not fit it.
         """
-        return cls(parse_urdf(urdf_text, source, mimic=mimic), urdf_text, source, armature)
+        model = parse_urdf(urdf_text if root is None else root, source, mimic=mimic)
+        return cls(model, urdf_text, source, armature)
 
-    def _armature_array(self, armature) -> np.ndarray:
-        if isinstance(armature, Mapping):
-            unknown = sorted(set(armature) - set(self.joint_names))
-            if unknown:
-                raise ModelError(f"{self.source}: armature given for unknown joints {unknown}")
-            values = np.array([float(armature.get(name, 0.0)) for name in self.joint_names])
-        else:
-            values = np.asarray(armature, dtype=float)
-            if values.ndim == 0:
-                values = np.full(self.nv, float(values))
+    @property
+    def armature(self) -> np.ndarray:
+        """Reflected rotor inertia per joint, (nv,) [kg or kg·m²] (read-only array).
+
+        Assigning validates like the constructor: None (zeros), a scalar, nv values or a
+        mapping joint name -> value (missing joints get 0); every value finite and >= 0.
+        A :class:`~panelbot.exceptions.ModelError` otherwise.
+        """
+        return self._armature
+
+    @armature.setter
+    def armature(self, armature: ArmatureLike | None) -> None:
+        values = np.zeros(self.nv) if armature is None else self._armature_array(armature)
+        values.setflags(write=False)  # so that no one changes it past this validation
+        self._armature = values
+
+    def _armature_array(self, armature: ArmatureLike) -> np.ndarray:
+        try:
+            if isinstance(armature, Mapping):
+                unknown = sorted(set(armature) - set(self.joint_names))
+                if unknown:
+                    raise ModelError(f"{self.source}: armature given for unknown joints {unknown}")
+                values = np.array([float(armature.get(name, 0.0)) for name in self.joint_names])
+            else:
+                values = np.array(armature, dtype=float)  # a copy: the caller keeps theirs
+        except (TypeError, ValueError):
+            raise ModelError(f"{self.source}: armature values must be numbers") from None
+        if values.ndim == 0:
+            values = np.full(self.nv, float(values))
         if values.shape != (self.nv,) or not np.all(np.isfinite(values)) or np.any(values < 0):
             raise ModelError(f"{self.source}: armature must be {self.nv} finite values >= 0")
         return values
@@ -128,26 +167,26 @@ class Robot:
                 + ", ".join(self.model.frames)
             ) from None
 
-    def _columns(self, name: str, x) -> np.ndarray:
+    def _columns(self, name: str, x: ArrayLike) -> np.ndarray:
         """``x`` as a float array, checked to have shape (..., nv)."""
         arr = np.asarray(x, dtype=float)
         if arr.ndim == 0 or arr.shape[-1] != self.nv:
             raise InputError(f"{name} must have shape (..., {self.nv}), got {arr.shape}")
         return arr
 
-    def _batch(self, name: str, x) -> tuple[np.ndarray, tuple]:
+    def _batch(self, name: str, x: ArrayLike) -> tuple[np.ndarray, tuple[int, ...]]:
         """``x`` flattened to (N, nv), and its leading shape."""
         arr = self._columns(name, x)
         return arr.reshape(-1, self.nv), arr.shape[:-1]
 
-    def _gravity(self, gravity) -> np.ndarray:
+    def _gravity(self, gravity: ArrayLike) -> np.ndarray:
         g = np.asarray(gravity, dtype=float)
         if g.shape != (3,):
             raise InputError(f"gravity must be a 3-vector [m/s²], got shape {g.shape}")
         return g
 
     # -- kinematics -------------------------------------------------------------------------
-    def fk(self, q, frame: str = "tool0") -> np.ndarray:
+    def fk(self, q: ArrayLike, frame: str = "tool0") -> np.ndarray:
         """Pose of a frame in the world (root link) frame.
 
         Args:
@@ -161,7 +200,7 @@ class Robot:
         q2, lead = self._batch("q", q)
         return kinematics.forward_kinematics(self.model, q2, f).reshape(*lead, 4, 4)
 
-    def jacobian(self, q, frame: str = "tool0", reference: str = "world") -> np.ndarray:
+    def jacobian(self, q: ArrayLike, frame: str = "tool0", reference: str = "world") -> np.ndarray:
         """Geometric Jacobian of a frame, rows [linear; angular].
 
         Args:
@@ -179,7 +218,14 @@ class Robot:
         return jac.reshape(*lead, 6, self.nv)
 
     # -- dynamics ---------------------------------------------------------------------------
-    def rnea(self, q, qd, qdd, gravity=DEFAULT_GRAVITY, f_ext=None) -> np.ndarray:
+    def rnea(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        gravity: ArrayLike = DEFAULT_GRAVITY,
+        f_ext: Mapping[str, ArrayLike] | None = None,
+    ) -> np.ndarray:
         """Inverse dynamics ``τ = M q̈ + C q̇ + g − Σ J_worldᵀ f`` (armature included).
 
         Args:
@@ -218,7 +264,7 @@ class Robot:
         )
         return tau.reshape(*shape, self.nv)
 
-    def gravity_torques(self, q, gravity=DEFAULT_GRAVITY) -> np.ndarray:
+    def gravity_torques(self, q: ArrayLike, gravity: ArrayLike = DEFAULT_GRAVITY) -> np.ndarray:
         """Efforts that hold the robot still against gravity, ``rnea(q, 0, 0)``.
 
         Args:
@@ -233,7 +279,7 @@ class Robot:
         tau = dynamics.rnea(self.model, q2, zero, zero, self._gravity(gravity), self.armature)
         return tau.reshape(*lead, self.nv)
 
-    def mass_matrix(self, q) -> np.ndarray:
+    def mass_matrix(self, q: ArrayLike) -> np.ndarray:
         """Joint-space inertia matrix, armature included.
 
         Args:
@@ -246,7 +292,7 @@ class Robot:
         return dynamics.mass_matrix(self.model, q2, self.armature).reshape(*lead, self.nv, self.nv)
 
     # -- Pinocchio bridge -------------------------------------------------------------------
-    def to_pinocchio(self):
+    def to_pinocchio(self) -> Any:
         """Pinocchio model of the same URDF text, with ``model.armature`` set.
 
         Continuous joints have two coordinates (cos, sin) there; convert q with
@@ -261,7 +307,7 @@ class Robot:
         model.armature = self.armature.copy()
         return model
 
-    def pinocchio_configuration(self, q) -> np.ndarray:
+    def pinocchio_configuration(self, q: ArrayLike) -> np.ndarray:
         """Map q (..., nq) to Pinocchio's configuration: continuous angle θ -> (cos θ, sin θ)."""
         q2 = np.asarray(q, dtype=float)
         parts = []

@@ -6,26 +6,30 @@ import math
 import xml.etree.ElementTree as ET
 
 from panelbot.model.inertia import check_urdf_inertias
+from panelbot.model.urdf import number, parse_urdf
+
+__all__ = ["model_summary"]
 
 
 def _limit(joint: ET.Element, key: str) -> float:
-    element = joint.find("limit")
-    if element is None or element.get(key) is None:
-        return math.nan
-    return float(element.get(key))
+    value = number(joint.find("limit"), key, f"joint {joint.get('name')!r}")
+    return math.nan if value is None else value
 
 
-def model_summary(urdf_text: str, source: str = "") -> str:
+def model_summary(urdf: str | ET.Element, source: str = "") -> str:
     """Describe a URDF for a person: joint table, link masses, total mass, inertia verdict.
 
     Args:
-        urdf_text: URDF text (xacro already expanded).
+        urdf: URDF text (xacro already expanded), or its parsed ``<robot>`` element.
         source: file name for the heading.
 
     Returns:
         Multi-line text; lengths in m, angles in degrees (display only), masses in kg.
+
+    Raises:
+        ModelError: malformed XML, or a limit or mass that is not a number, naming it.
     """
-    root = ET.fromstring(urdf_text)
+    root = parse_urdf(urdf) if isinstance(urdf, str) else urdf
     lines = [f"robot {root.get('name', '?')}" + (f" ({source})" if source else "")]
     lines.append(
         f"{'joint':<10}{'type':<11}{'lower':>12}{'upper':>12}{'velocity':>14}{'effort':>13}"
@@ -44,14 +48,14 @@ def model_summary(urdf_text: str, source: str = "") -> str:
             f"{_limit(joint, 'velocity'):>8.3f} {rate:<5}"
             f"{_limit(joint, 'effort'):>9.3f} {force}"
         )
-    checks = check_urdf_inertias(urdf_text)
+    checks = check_urdf_inertias(root)
     total = 0.0
     lines.append("link masses [kg] and inertia consistency:")
     for link in root.findall("link"):
         mass_element = link.find("inertial/mass")
         if mass_element is None:
             continue
-        mass = float(mass_element.get("value", "0"))
+        mass = number(mass_element, "value", f"link {link.get('name')!r}") or 0.0
         total += mass
         verdict = next((c for c in checks if c.name == link.get("name")), None)
         state = "point mass" if verdict is None else ("ok" if verdict.ok else "INVALID")

@@ -1,33 +1,53 @@
-"""Read the parts of a URDF that exports need: origins, transmissions and the link tree.
+"""The URDF reader: plain :mod:`xml.etree.ElementTree` on expanded URDF text (xacro already run).
 
-Plain :mod:`xml.etree.ElementTree` on expanded URDF text (xacro already run); every malformed
-construct is a :class:`~panelbot.exceptions.ModelError` naming it. The MJCF writer
-(:mod:`panelbot.mujoco.mjcf`) builds its bodies, joints and motors from these.
+Every reader of a URDF in panelbot goes through these helpers: the dynamics model
+(:mod:`panelbot.model.build`), the inertia checks (:mod:`panelbot.model.inertia`) and the MJCF
+export (:mod:`panelbot.mujoco.mjcf`). The text is parsed once (:func:`parse_urdf`) and the
+``<robot>`` element handed on. Every malformed construct is a one-line
+:class:`~panelbot.exceptions.ModelError` naming it: a number list of the wrong length, a word
+where a number belongs, a joint without a parent.
 
-Why not :func:`panelbot.model.build.parse_urdf`, which reads the same text for the dynamics:
-its model merges fixed links into their parent body and keeps neither geometry, dynamics
-(damping, friction) nor transmissions, while the MJCF needs every link as its own body
-(``base_link`` and ``tool0`` stay frames), its visual and collision geoms and the gears. And
-:mod:`panelbot.model.build` imports yourdfpy (about 0.8 s), which ``panelbot-export`` never
-needs; hence :data:`MOVING_JOINT_TYPES` here, equal to ``multibody.MOVING_TYPES``
-(``tests/test_urdf_read.py`` checks that). Inertia tensors are built with
-:func:`panelbot.model.inertia.inertia_matrix`, as the inertia checks build them.
+The helpers read what URDF defines and nothing more: an absent ``<origin>`` (or attribute) is
+the identity, an absent ``<axis>`` is (1, 0, 0), and ``rpy`` are fixed-axis roll, pitch, yaw,
+``R = Rz(yaw) Ry(pitch) Rx(roll)`` (:func:`panelbot.core.rotations.rpy_matrix`).
+:func:`kinematic_tree` serves the exports, which keep every link as its own body.
 """
 
 from __future__ import annotations
 
-import math
 import xml.etree.ElementTree as ET
-from collections.abc import Sequence
 
 import numpy as np
 
+from panelbot.core.multibody import MOVING_TYPES
+from panelbot.core.rotations import rpy_matrix, rpy_quaternion
 from panelbot.exceptions import ModelError
+
+__all__ = [
+    "MOVING_JOINT_TYPES",
+    "SIMPLE_TRANSMISSIONS",
+    "element_name",
+    "floats",
+    "joint_axis",
+    "joint_end",
+    "joint_limits",
+    "kinematic_tree",
+    "link_mass",
+    "number",
+    "origin_pose",
+    "parse_urdf",
+    "read_origin",
+    "rpy_quaternion",
+    "transmission_reductions",
+    "vector",
+]
 
 #: Transmission types whose reduction maps to a MuJoCo ``gear``.
 SIMPLE_TRANSMISSIONS = ("SimpleTransmission", "transmission_interface/SimpleTransmission")
 #: URDF joint types that move (one degree of freedom each); ``fixed`` joints join links.
-MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
+MOVING_JOINT_TYPES = MOVING_TYPES
+#: The URDF default joint axis, when ``<axis>`` or its ``xyz`` is absent.
+DEFAULT_AXIS = "1 0 0"
 
 
 def parse_urdf(urdf_text: str) -> ET.Element:
@@ -67,6 +87,59 @@ def floats(text: str | None, count: int, default: float = 0.0) -> np.ndarray:
     return values
 
 
+def vector(
+    element: ET.Element | None, attribute: str, count: int, default: str, where: str
+) -> np.ndarray:
+    """Finite numbers of an attribute, e.g. a joint's ``<origin xyz>``.
+
+    Args:
+        element: the element holding the attribute, or None when it is absent.
+        attribute: the attribute name.
+        count: how many numbers it must hold.
+        default: the text used when the element or the attribute is absent, e.g. ``"0 0 0"``.
+        where: what the element belongs to, for the message, e.g. ``"joint 'hinge'"``.
+
+    Returns:
+        The numbers, shape (count,).
+
+    Raises:
+        ModelError: naming ``where``, the element and the attribute, when the text is not
+            ``count`` finite numbers.
+    """
+    text = None if element is None else element.get(attribute)
+    try:
+        values = floats(default if text is None else text, count)
+    except ModelError as error:
+        raise ModelError(f"{where}: <{_tag(element)} {attribute}> {error}") from None
+    if not np.all(np.isfinite(values)):
+        raise ModelError(f"{where}: <{_tag(element)} {attribute}> {text!r} is not finite")
+    return values
+
+
+def number(element: ET.Element | None, attribute: str, where: str) -> float | None:
+    """One number attribute, e.g. ``<mass value>`` or ``<limit effort>``; None when absent.
+
+    Raises:
+        ModelError: naming ``where``, when the text is not one number or is NaN.
+    """
+    text = None if element is None else element.get(attribute)
+    if text is None:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise ModelError(
+            f"{where}: <{_tag(element)} {attribute}> {text!r} is not a number"
+        ) from None
+    if np.isnan(value):
+        raise ModelError(f"{where}: <{_tag(element)} {attribute}> is NaN")
+    return value
+
+
+def _tag(element: ET.Element | None) -> str:
+    return "?" if element is None else str(element.tag)
+
+
 def read_origin(origin: ET.Element | None) -> tuple[np.ndarray, np.ndarray]:
     """Position ``xyz`` [m] and roll-pitch-yaw ``rpy`` [rad] of an ``<origin>``, (3,) each.
 
@@ -77,20 +150,60 @@ def read_origin(origin: ET.Element | None) -> tuple[np.ndarray, np.ndarray]:
     return xyz, rpy
 
 
-def rpy_quaternion(rpy: Sequence[float]) -> np.ndarray:
-    """URDF roll-pitch-yaw [rad] to MuJoCo's unit quaternion ``(w, x, y, z)``."""
-    half = [0.5 * a for a in rpy]
-    cr, sr = math.cos(half[0]), math.sin(half[0])
-    cp, sp = math.cos(half[1]), math.sin(half[1])
-    cy, sy = math.cos(half[2]), math.sin(half[2])
-    return np.array(
-        [
-            cr * cp * cy + sr * sp * sy,
-            sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy,
-        ]
-    )
+def origin_pose(origin: ET.Element | None, where: str) -> np.ndarray:
+    """The pose an ``<origin>`` describes, e.g. ``parent_T_joint`` of a joint, (4, 4) [m].
+
+    Args:
+        origin: the ``<origin>`` element, or None (the identity).
+        where: its owner for messages, e.g. ``"joint 'hinge'"``.
+
+    Raises:
+        ModelError: ``xyz`` or ``rpy`` is not three finite numbers.
+    """
+    pose = np.eye(4)
+    pose[:3, 3] = vector(origin, "xyz", 3, "0 0 0", where)
+    pose[:3, :3] = rpy_matrix(vector(origin, "rpy", 3, "0 0 0", where))
+    return pose
+
+
+def element_name(element: ET.Element) -> str:
+    """The ``name`` of a ``<link>`` or ``<joint>``; a ModelError when it has none."""
+    name = element.get("name")
+    if not name:
+        raise ModelError(f"a <{element.tag}> has no name")
+    return name
+
+
+def joint_axis(joint: ET.Element) -> np.ndarray:
+    """A joint's ``<axis xyz>`` as written (not normalised), (3,); (1, 0, 0) when absent.
+
+    Raises:
+        ModelError: naming the joint, when ``xyz`` is not three finite numbers.
+    """
+    where = f"joint {joint.get('name')!r}"
+    return vector(joint.find("axis"), "xyz", 3, DEFAULT_AXIS, where)
+
+
+def joint_limits(joint: ET.Element) -> tuple[float, float, float, float]:
+    """A joint's ``(lower, upper, velocity, effort)`` limits [m or rad, m/s or rad/s, N or N·m].
+
+    An absent ``<limit>`` or attribute is ±inf (no limit); a ``continuous`` joint has no
+    position limits whatever its ``<limit>`` says.
+
+    Raises:
+        ModelError: naming the joint, when an attribute is not a number.
+    """
+    where = f"joint {joint.get('name')!r}"
+    limit = joint.find("limit")
+
+    def read(attribute: str, default: float) -> float:
+        value = number(limit, attribute, where)
+        return default if value is None else value
+
+    lower, upper = read("lower", -np.inf), read("upper", np.inf)
+    if joint.get("type") == "continuous" or limit is None:
+        lower, upper = -np.inf, np.inf
+    return lower, upper, read("velocity", np.inf), read("effort", np.inf)
 
 
 def transmission_reductions(root: ET.Element) -> dict[str, float]:
@@ -116,19 +229,25 @@ def transmission_reductions(root: ET.Element) -> dict[str, float]:
         text = transmission.findtext("actuator/mechanicalReduction")
         if text is None and joint is not None:
             text = joint.findtext("mechanicalReduction")  # ROS 2 style
-        if joint is None or joint.get("name") is None:
+        joint_name = None if joint is None else joint.get("name")
+        if joint_name is None:
             raise ModelError(f"transmission {name!r} names no joint")
-        reduction = float(text) if text is not None else 1.0
+        try:
+            reduction = float(text) if text is not None else 1.0
+        except ValueError:
+            raise ModelError(
+                f"transmission {name!r}: mechanicalReduction {text!r} is not a number"
+            ) from None
         if not reduction > 0:
             raise ModelError(f"transmission {name!r}: mechanicalReduction must be > 0")
-        reductions[joint.get("name")] = reduction
+        reductions[joint_name] = reduction
     return reductions
 
 
 def kinematic_tree(
     root: ET.Element,
 ) -> tuple[str, dict[str, ET.Element], dict[str, list[ET.Element]]]:
-    """The link tree of a URDF.
+    """The link tree of a URDF, for the exports (every link its own body).
 
     Args:
         root: the URDF ``<robot>`` element.
@@ -140,11 +259,11 @@ def kinematic_tree(
         ModelError: a joint connects unknown links or has a type other than ``fixed`` and
             :data:`MOVING_JOINT_TYPES`, or the tree has no single root link.
     """
-    links = {link.get("name"): link for link in root.findall("link")}
+    links = {link.get("name", ""): link for link in root.findall("link")}
     children: dict[str, list[ET.Element]] = {name: [] for name in links}
     child_links = set()
     for joint in root.findall("joint"):
-        parent, child = (_linked(joint, tag) for tag in ("parent", "child"))
+        parent, child = (joint_end(joint, tag) for tag in ("parent", "child"))
         if parent not in links or child not in links:
             raise ModelError(f"joint {joint.get('name')!r} connects unknown links")
         kind = joint.get("type")
@@ -158,12 +277,13 @@ def kinematic_tree(
     return roots[0], links, children
 
 
-def _linked(joint: ET.Element, tag: str) -> str:
+def joint_end(joint: ET.Element, tag: str) -> str:
     """The ``link`` attribute of a joint's ``<parent>`` or ``<child>``, or a ModelError."""
     element = joint.find(tag)
-    if element is None or not element.get("link"):
+    link = None if element is None else element.get("link")
+    if not link:
         raise ModelError(f"joint {joint.get('name')!r} has no <{tag} link=...>")
-    return element.get("link")
+    return link
 
 
 def link_mass(link: ET.Element) -> float:

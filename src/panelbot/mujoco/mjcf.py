@@ -25,17 +25,22 @@ import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from panelbot.core.rotations import rpy_quaternion
 from panelbot.exceptions import ModelError
 from panelbot.model.inertia import urdf_inertia_tensor
 from panelbot.model.urdf import (
-    floats,
+    element_name,
+    joint_axis,
+    joint_end,
     kinematic_tree,
     link_mass,
+    number,
     parse_urdf,
     read_origin,
-    rpy_quaternion,
     transmission_reductions,
+    vector,
 )
 from panelbot.mujoco.model import per_joint
 from panelbot.physics import DEFAULT_GRAVITY
@@ -53,7 +58,7 @@ def _num(value: float) -> str:
     return repr(int(value)) if value.is_integer() and abs(value) < 1e15 else repr(value)
 
 
-def _vec(values) -> str:
+def _vec(values: ArrayLike) -> str:
     return " ".join(_num(v) for v in np.asarray(values, dtype=float).ravel())
 
 
@@ -92,7 +97,21 @@ def _inertial(body: ET.Element, link: ET.Element) -> None:
         element.set("diaginertia", "0 0 0")  # a point mass (payload)
 
 
+def _absent(shape: ET.Element, attribute: str, where: str) -> ModelError:
+    # URDF has no default size, and the model reader never reads shapes: refuse here.
+    return ModelError(f"{where}: <{shape.tag}> has no {attribute}")
+
+
+def _length(shape: ET.Element, attribute: str, where: str) -> float:
+    """A geometry's required length, e.g. ``<cylinder radius>`` [m]."""
+    value = number(shape, attribute, where)
+    if value is None:
+        raise _absent(shape, attribute, where)
+    return value
+
+
 def _geoms(body: ET.Element, link: ET.Element, meshes: dict[str, tuple[str, str]]) -> None:
+    where = f"link {link.get('name')!r}"
     for tag, group, collide in (("visual", "2", "0"), ("collision", "3", "1")):
         for item in link.findall(tag):
             shape = item.find("geometry")
@@ -102,14 +121,16 @@ def _geoms(body: ET.Element, link: ET.Element, meshes: dict[str, tuple[str, str]
             geom = ET.Element("geom", group=group, contype=collide, conaffinity=collide)
             if shape.tag == "box":
                 geom.set("type", "box")
-                geom.set("size", _vec(0.5 * floats(shape.get("size"), 3)))
+                if shape.get("size") is None:
+                    raise _absent(shape, "size", where)
+                geom.set("size", _vec(0.5 * vector(shape, "size", 3, "", where)))
             elif shape.tag == "cylinder":
-                radius, length = float(shape.get("radius")), float(shape.get("length"))
+                radius, length = _length(shape, "radius", where), _length(shape, "length", where)
                 geom.set("type", "cylinder")
                 geom.set("size", _vec([radius, 0.5 * length]))
             elif shape.tag == "sphere":
                 geom.set("type", "sphere")
-                geom.set("size", _num(float(shape.get("radius"))))
+                geom.set("size", _num(_length(shape, "radius", where)))
             elif shape.tag == "mesh":
                 filename = shape.get("filename", "").replace("\\", "/").rsplit("/", 1)[-1]
                 name = filename.rsplit(".", 1)[0]
@@ -117,18 +138,24 @@ def _geoms(body: ET.Element, link: ET.Element, meshes: dict[str, tuple[str, str]
                 geom.set("type", "mesh")
                 geom.set("mesh", name)
             else:
-                raise ModelError(f"link {link.get('name')!r}: unsupported geometry {shape.tag}")
+                raise ModelError(f"{where}: unsupported geometry {shape.tag}")
             _place(geom, item.find("origin"))
             body.append(geom)
+
+
+def _joint_type(joint: ET.Element) -> str:
+    """The MJCF type of a moving joint (:func:`kinematic_tree` has refused other types)."""
+    kind = joint.get("type")
+    if kind is None or kind not in _JOINT_TYPES:
+        raise ModelError(f"joint {joint.get('name')!r}: type {kind!r} cannot be exported")
+    return _JOINT_TYPES[kind]
 
 
 def _joint(body: ET.Element, joint: ET.Element, armature: float) -> float | None:
     """Add the MuJoCo joint of a moving URDF joint; return its effort limit (None if none)."""
     kind = joint.get("type")
-    element = ET.SubElement(body, "joint", name=joint.get("name"), type=_JOINT_TYPES[kind])
-    axis = joint.find("axis")
-    xyz = [1.0, 0.0, 0.0] if axis is None else floats(axis.get("xyz"), 3)  # URDF default x
-    element.set("axis", _vec(xyz))
+    element = ET.SubElement(body, "joint", name=element_name(joint), type=_joint_type(joint))
+    element.set("axis", _vec(joint_axis(joint)))  # as the model reader: URDF default x
     limit = joint.find("limit")
     if limit is not None and kind != "continuous":
         element.set("range", _vec([float(limit.get("lower", 0)), float(limit.get("upper", 0))]))
@@ -177,7 +204,7 @@ def mjcf_text(
     root = parse_urdf(urdf_text)
     base, links, children = kinematic_tree(root)
     moving_joints = [j for j in root.findall("joint") if j.get("type") != "fixed"]
-    moving = [j.get("name") for j in moving_joints]
+    moving = [element_name(j) for j in moving_joints]
     armatures = dict(zip(moving, map(float, per_joint(armature, moving)), strict=True))
     reductions = transmission_reductions(root)
     unknown = sorted(set(reductions) - set(moving))
@@ -200,7 +227,7 @@ def mjcf_text(
             _place(body, joint.find("origin"))
         _inertial(body, links[name])
         if joint is not None and joint.get("type") != "fixed":
-            joint_name = joint.get("name")
+            joint_name = element_name(joint)
             effort = _joint(body, joint, armatures[joint_name])
             gear = reductions.get(joint_name, 1.0)
             motor = ET.SubElement(
@@ -211,18 +238,19 @@ def mjcf_text(
                 motor.attrib.update(ctrlrange=bound, forcerange=bound)  # autolimits: limited
         _geoms(body, links[name], meshes)
         for child in children[name]:
-            add_body(body, child.find("child").get("link"), child)
+            add_body(body, joint_end(child, "child"), child)
 
     add_body(worldbody, base, None)
-    pairs = {(j.find("parent").get("link"), j.find("child").get("link")) for j in moving_joints}
-    _exclude_contacts(mujoco, pairs, "adjacent links (URDF convention)")
+    pairs = {(joint_end(j, "parent"), joint_end(j, "child")) for j in moving_joints}
+    _exclude_contacts(mujoco, actuator, pairs, "adjacent links (URDF convention)")
     for name, (filename, scale) in meshes.items():
         ET.SubElement(asset, "mesh", name=name, file=filename, scale=scale)
     if not meshes:
         mujoco.remove(asset)
     if exclude_home_contacts:
         overlapping = home_contacts(ET.tostring(mujoco, encoding="unicode"))
-        _exclude_contacts(mujoco, overlapping, "in contact at the home pose q = 0 (clipped)")
+        why = "in contact at the home pose q = 0 (clipped)"
+        _exclude_contacts(mujoco, actuator, overlapping, why)
     ET.indent(mujoco, space="  ")
     text = ET.tostring(mujoco, encoding="unicode")
     if comment:
@@ -230,13 +258,16 @@ def mjcf_text(
     return text + "\n"
 
 
-def _exclude_contacts(mujoco: ET.Element, pairs: set[tuple[str, str]], why: str) -> None:
+def _exclude_contacts(
+    mujoco: ET.Element, actuator: ET.Element, pairs: set[tuple[str, str]], why: str
+) -> None:
+    """Exclude contact between body pairs, in a ``<contact>`` made before ``actuator``."""
     if not pairs:
         return
     contact = mujoco.find("contact")
     if contact is None:
         contact = ET.Element("contact")
-        mujoco.insert(list(mujoco).index(mujoco.find("actuator")), contact)
+        mujoco.insert(list(mujoco).index(actuator), contact)
     contact.append(ET.Comment(f" {why} "))
     for body1, body2 in sorted(pairs):
         ET.SubElement(contact, "exclude", body1=body1, body2=body2)
@@ -264,8 +295,9 @@ def home_contacts(mjcf: str) -> set[tuple[str, str]]:
         low, high = model.jnt_range[j] if model.jnt_limited[j] else (0.0, 0.0)
         data.qpos[model.jnt_qposadr[j]] = min(max(0.0, low), high)
     mujoco.mj_forward(model, data)
-    pairs = set()
+    pairs: set[tuple[str, str]] = set()
     for contact in data.contact[: data.ncon]:
         names = (model.body(model.geom_bodyid[g]).name for g in (contact.geom1, contact.geom2))
-        pairs.add(tuple(sorted(names)))
+        body1, body2 = sorted(names)
+        pairs.add((body1, body2))
     return pairs

@@ -24,14 +24,18 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from panelbot.exceptions import InputError, ModelError
 from panelbot.model.urdf import parse_urdf
 from panelbot.mujoco._compile import compile_xml, import_mujoco
 from panelbot.physics import DEFAULT_GRAVITY
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 #: Compiler attributes added to a URDF before MuJoCo imports it (see the module docstring).
 URDF_COMPILER = {
@@ -71,7 +75,7 @@ def with_mujoco_extension(urdf_text: str, balanceinertia: bool = False) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def per_joint(value: float | Sequence[float] | Mapping[str, float] | None, names) -> np.ndarray:
+def per_joint(value: ArrayLike | Mapping[str, float] | None, names: Sequence[str]) -> np.ndarray:
     """One value per joint of ``names``, e.g. an armature [kg or kg·m²].
 
     Args:
@@ -180,7 +184,7 @@ def arm_from_model(model: Any, joint_names: Sequence[str] | None = None) -> Mujo
 def rigid_body_arm(
     model: Any,
     joint_names: Sequence[str] | None = None,
-    armature: float | Sequence[float] | Mapping[str, float] | None = None,
+    armature: ArrayLike | Mapping[str, float] | None = None,
     gravity: Sequence[float] = DEFAULT_GRAVITY,
 ) -> MujocoArm:
     """Reduce a compiled model to rigid-body dynamics, in place, and index it.
@@ -209,7 +213,7 @@ def rigid_body_arm(
 def mujoco_arm(
     urdf_text: str,
     joint_names: Sequence[str] | None = None,
-    armature: float | Sequence[float] | Mapping[str, float] | None = None,
+    armature: ArrayLike | Mapping[str, float] | None = None,
     gravity: Sequence[float] = DEFAULT_GRAVITY,
     balanceinertia: bool = False,
     source: str = "<string>",
@@ -234,7 +238,7 @@ def mujoco_arm(
     return rigid_body_arm(model, joint_names, armature, gravity)
 
 
-def arm_for_robot(robot: Any, gravity: Sequence[float] = DEFAULT_GRAVITY) -> MujocoArm:
+def arm_for_robot(robot: Robot, gravity: Sequence[float] = DEFAULT_GRAVITY) -> MujocoArm:
     """Build the MuJoCo twin of a :class:`~panelbot.model.robot.Robot`.
 
     Same URDF text, joint order and armature.

@@ -10,15 +10,16 @@ with the torques; a 5 % error in the torques makes them drift away quadratically
 Between samples the efforts are interpolated by cubic Hermite splines (centred-difference
 slopes) and evaluated at the middle of each simulation step (``substeps`` RK4 steps per sample
 interval), which holds them constant over the step. Measured on a 1 kHz quintic move the
-residual falls as h² with the sample interval h (tests/test_replay.py); linear
+residual falls as h² with the sample interval h (tests/mujoco/test_replay.py); linear
 interpolation left a 4x larger residual.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -26,6 +27,9 @@ from panelbot.exceptions import InputError
 from panelbot.mujoco._compile import import_mujoco, runtime_warnings
 from panelbot.mujoco.model import MujocoArm
 from panelbot.physics import DEFAULT_GRAVITY
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 #: Simulation steps per trajectory sample interval.
 DEFAULT_SUBSTEPS = 10
@@ -67,7 +71,9 @@ class Replay:
         return np.abs(self.error[keep]).max(axis=0)
 
 
-def planned_trajectory(robot: Any, path: str | Path) -> tuple[np.ndarray, ...]:
+def planned_trajectory(
+    robot: Robot, path: str | Path
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Read a trajectory CSV the way ``panelbot-torques`` does (rates derived when absent).
 
     Args:
@@ -150,13 +156,13 @@ def replay(
 
 
 def replay_robot(
-    robot: Any,
+    robot: Robot,
     t: np.ndarray,
     q: np.ndarray,
     qd: np.ndarray,
     qdd: np.ndarray,
     torque_scale: float = 1.0,
-    gravity=DEFAULT_GRAVITY,
+    gravity: Sequence[float] = DEFAULT_GRAVITY,
     substeps: int = DEFAULT_SUBSTEPS,
 ) -> Replay:
     """Compute the trajectory's efforts like ``panelbot-torques`` and replay them in MuJoCo.
@@ -180,11 +186,14 @@ def replay_robot(
     from panelbot.drives.torque_job import inverse_dynamics
     from panelbot.mujoco.model import arm_for_robot
 
-    tau = torque_scale * inverse_dynamics(robot, q, qd, qdd, gravity, "numpy")
+    g = np.asarray(gravity, dtype=float)
+    tau = torque_scale * inverse_dynamics(robot, q, qd, qdd, g, "numpy")
     return replay(arm_for_robot(robot, gravity=gravity), t, q, qd, tau, substeps=substeps)
 
 
-def _hermite(y0: np.ndarray, y1: np.ndarray, m0: np.ndarray, m1: np.ndarray, w: float):
+def _hermite(
+    y0: np.ndarray, y1: np.ndarray, m0: np.ndarray, m1: np.ndarray, w: float
+) -> np.ndarray:
     """Cubic Hermite interpolation at fraction ``w`` of an interval (slopes per interval)."""
     w2, w3 = w * w, w * w * w
     return (

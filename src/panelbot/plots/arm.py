@@ -8,7 +8,17 @@ one); the task frame is a red-green-blue triad. Uses the Agg backend: no display
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
+
+#: A matplotlib 3D Axes (``mpl_toolkits.mplot3d``, which ships no type information).
+Axes3D = Any
 
 #: Half length of a drawn joint axis [m].
 AXIS_HALF_LENGTH = 0.08
@@ -18,7 +28,7 @@ TRIAD_LENGTH = 0.1
 MIN_HALF_WIDTH = 0.2
 
 
-def frame_origins(robot, q: np.ndarray, frames) -> np.ndarray:
+def frame_origins(robot: Robot, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
     """World positions of frame origins, for drawing links as segments between them.
 
     Args:
@@ -32,7 +42,7 @@ def frame_origins(robot, q: np.ndarray, frames) -> np.ndarray:
     return np.stack([robot.fk(q, frame=name)[..., :3, 3] for name in frames], axis=-2)
 
 
-def set_cube_limits(ax, points: np.ndarray, min_half: float = 0.0) -> None:
+def set_cube_limits(ax: Axes3D, points: np.ndarray, min_half: float = 0.0) -> None:
     """Give a 3D Axes equal x, y, z limits: the points' bounding box grown to a cube.
 
     Args:
@@ -49,7 +59,7 @@ def set_cube_limits(ax, points: np.ndarray, min_half: float = 0.0) -> None:
     ax.set_zlim(centre[2] - half, centre[2] + half)
 
 
-def arm_points(robot, q: np.ndarray, frame: str = "tool0") -> tuple[np.ndarray, np.ndarray]:
+def arm_points(robot: Robot, q: np.ndarray, frame: str = "tool0") -> tuple[np.ndarray, np.ndarray]:
     """Joint origins and axes of a serial arm at one configuration.
 
     Args:
@@ -70,7 +80,13 @@ def arm_points(robot, q: np.ndarray, frame: str = "tool0") -> tuple[np.ndarray, 
     return np.vstack([np.zeros(3), origins]), axes / np.where(norms > 0, norms, 1.0)
 
 
-def draw_arm(robot, q: np.ndarray, ax=None, frame: str = "tool0", title: str | None = None):
+def draw_arm(
+    robot: Robot,
+    q: np.ndarray,
+    ax: Axes3D | None = None,
+    frame: str = "tool0",
+    title: str | None = None,
+) -> Axes3D:
     """Draw the arm at ``q`` on a 3D Axes (created on a new Agg figure if None).
 
     Args:
@@ -108,7 +124,13 @@ def draw_arm(robot, q: np.ndarray, ax=None, frame: str = "tool0", title: str | N
     return ax
 
 
-def save_arm_picture(robot, q: np.ndarray, path, title: str | None = None, caption: str = ""):
+def save_arm_picture(
+    robot: Robot,
+    q: np.ndarray,
+    path: str | os.PathLike[str],
+    title: str | None = None,
+    caption: str = "",
+) -> None:
     """Draw the arm at ``q`` and write a PNG atomically.
 
     Args:

@@ -3,22 +3,29 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from panelbot.plots.arm import frame_origins, set_cube_limits
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from panelbot.model.robot import Robot
 
 #: Frames whose origins are joined by the drawn link segments, base to tool.
 CHAIN = ("base_link", "link1", "link2", "link3", "link4", "link5", "tool0")
 
 
 def draw_path(
-    robot,
+    robot: Robot,
     q: np.ndarray,
     path: str | os.PathLike[str],
     poses: int = 8,
     title: str = "",
-    frames=CHAIN,
+    frames: Sequence[str] = CHAIN,
 ) -> None:
     """Draw the arm at ``poses`` instants along ``q`` and the whole tool path, and save it.
 
@@ -33,16 +40,16 @@ def draw_path(
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: no figure manager, a shorter import
 
     q = np.atleast_2d(np.asarray(q, dtype=float))
     names = [f for f in frames if f in robot.frame_names]
     points = frame_origins(robot, q, names)  # (m, frames, 3) [m]
     tool = points[:, -1]  # the last frame's origins: no second FK
-    figure = plt.figure(figsize=(13, 6.5))
+    figure = Figure(figsize=(13, 6.5))
     axes = figure.add_subplot(1, 2, 1, projection="3d")
     picks = np.unique(np.linspace(0, len(q) - 1, max(poses, 1)).round().astype(int))
-    colors = plt.cm.viridis(np.linspace(0.0, 0.9, len(picks)))
+    colors = matplotlib.colormaps["viridis"](np.linspace(0.0, 0.9, len(picks)))
     for k, color in zip(picks, colors, strict=True):
         axes.plot(*points[k].T, "-o", color=color, lw=2, ms=3, alpha=0.8)
     axes.plot(*tool.T, color="crimson", lw=1.2, label=f"{names[-1]} path")
@@ -57,10 +64,9 @@ def draw_path(
     _draw_tool_detail(figure.add_subplot(1, 2, 2), tool, names[-1])
     figure.tight_layout()
     figure.savefig(path, dpi=110)
-    plt.close(figure)
 
 
-def _draw_tool_detail(axes, tool: np.ndarray, name: str) -> None:
+def _draw_tool_detail(axes: Axes, tool: np.ndarray, name: str) -> None:
     """Side view (base y, z) of the tool path in mm: the insert strokes the 3D view hides.
 
     Args:

@@ -4,6 +4,11 @@ One row per joint, two panels: the link-side effort with its URDF limit (and, fo
 screw-driven joint, the drive's speed-dependent thrust: its force–speed curve), and the
 motor-side torque with the pull-out torque available at the motor's speed. Long
 trajectories are reduced to a min/max envelope per pixel column, so peaks survive.
+
+Drawn for a short run time (issue 10): fixed margins instead of a layout engine, one legend
+above each column instead of one per panel (the entries are the same on every row), and
+only the ticks in view (:class:`~panelbot.plots._ticks.InViewLocator`). matplotlib is
+imported on the first plot, without pyplot.
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,11 +25,34 @@ from panelbot.drives.motors import Drive
 from panelbot.exceptions import InputError
 from panelbot.files import atomic_path
 
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+
 FORMATS = (".png", ".svg", ".pdf")
 _ENVELOPE_BINS = 2000
+# Fixed page geometry [in]: the figure width, each joint row's height, the margins that
+# hold the y labels (left, and between the columns), the x label (bottom) and the title,
+# the column legends and the column titles (top).
+_WIDTH, _ROW_HEIGHT, _DPI = 12.0, 2.1, 110
+_LEFT, _RIGHT, _BOTTOM, _TOP = 0.85, 0.15, 0.55, 0.85
+_TITLE_DROP = 0.08  # the figure title's top, below the figure's top edge [in]
+_TITLE_PAD = 24.0  # column title above its panel [pt]: room for the legend row
+_LEGEND_GAP = 0.2  # legend row above its column's top panel [font size]
+_WSPACE, _HSPACE = 0.16, 0.08  # fractions of a panel's width / height
+# At most this many tick intervals on the time axis and an effort axis: every tick is a
+# few matplotlib artists per panel, made and drawn on all 12 panels.
+_XTICKS, _YTICKS = 5, 5
+_XSTEPS = (1, 2, 2.5, 5, 10)  # round seconds
+# zlib level of the PNG file: level 1 encodes the 1320 x 1540 px wiring figure in 0.5-0.8x
+# the time of the default 6 (measured: 20-60 ms less), for 14 % more bytes
+_PNG_COMPRESSION = 1
+_PLAIN_POWERS = (-2, 3)  # efforts in [1e-2, 1e3) are written plainly, others as k·10^p
 
 
-def envelope(t: np.ndarray, *series: np.ndarray, bins: int = _ENVELOPE_BINS):
+def envelope(
+    t: np.ndarray, *series: np.ndarray, bins: int = _ENVELOPE_BINS
+) -> tuple[np.ndarray, ...]:
     """Reduce series to their min and max per time bin, keeping every extreme.
 
     Args:
@@ -84,60 +113,138 @@ def plot_torques(
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
+    from panelbot.plots._ticks import InViewLocator
+
     rows = len(joint_names)
-    figure = Figure(figsize=(12, 2.2 * rows + 0.8), layout="constrained")
+    height = _ROW_HEIGHT * rows + _TOP + _BOTTOM
+    # No layout engine: constrained layout measured every tick label of the 12 panels in a
+    # pass of its own before drawing them (1.1 s of the plot's 3.2 s under cProfile); these
+    # fixed margins [in] hold the labels drawn here (tests/plots checks them at any scale).
+    figure = Figure(figsize=(_WIDTH, height), dpi=_DPI)
+    figure.subplots_adjust(
+        left=_LEFT / _WIDTH,
+        right=1 - _RIGHT / _WIDTH,
+        bottom=_BOTTOM / height,
+        top=1 - _TOP / height,
+        wspace=_WSPACE,
+        hspace=_HSPACE,
+    )
     axes = figure.subplots(rows, 2, squeeze=False, sharex=True)
+    # label -> first line drawn with it, for the left and the right column
+    legends: tuple[dict[str, Artist], dict[str, Artist]] = ({}, {})
     for i, name in enumerate(joint_names):
-        unit = "N" if linear[i] else "N·m"
-        what = "force" if linear[i] else "torque"
-        left, right = axes[i]
-        series = [tau[:, i]]
-        drive = drives.get(name)
-        if drive is not None:
-            series += [
-                motor_torque(tau[:, i], qdd[:, i], drive),
-                drive.motor.available_torque(motor_speed(qd[:, i], drive)),
-            ]
-            if drive.linear:
-                series.append(available_effort(qd[:, i], drive))
-        tt, *reduced = envelope(t, *series)
-        left.plot(tt, reduced[0], color="C0", lw=1, label=f"link-side {what}")
-        if math.isfinite(effort_limit[i]):
-            for sign in (1, -1):
-                left.axhline(
-                    sign * effort_limit[i],
-                    color="C3",
-                    ls="--",
-                    lw=1,
-                    label="URDF effort limit" if sign > 0 else None,
-                )
-        if drive is not None and drive.linear:
-            left.plot(tt, reduced[3], color="C2", ls=":", lw=1, label="drive thrust at speed")
-            left.plot(tt, -reduced[3], color="C2", ls=":", lw=1)
-        left.set_ylabel(f"{name} {what} [{unit}]")
-        left.legend(loc="upper right", fontsize="small")
-        left.grid(alpha=0.3)
-        if drive is None:
-            right.text(
-                0.5,
-                0.5,
-                "no motor in the motors file",
-                ha="center",
-                va="center",
-                transform=right.transAxes,
-            )
-        else:
-            right.plot(tt, reduced[1], color="C1", lw=1, label="motor torque (with rotor)")
-            right.plot(tt, reduced[2], color="C3", ls="--", lw=1, label="pull-out at speed")
-            right.plot(tt, -reduced[2], color="C3", ls="--", lw=1)
-            right.set_ylabel(f"{drive.motor.name} [N·m]")
-            right.legend(loc="upper right", fontsize="small")
-        right.grid(alpha=0.3)
+        _draw_joint(
+            axes[i],
+            legends,
+            t,
+            tau[:, i],
+            qd[:, i],
+            qdd[:, i],
+            name,
+            linear[i],
+            effort_limit[i],
+            drives.get(name),
+        )
+        for ax in axes[i]:
+            ax.grid(alpha=0.3)
+            if ax.get_ylabel():  # an empty panel (no motor) keeps no ticks
+                ax.yaxis.set_major_locator(InViewLocator(_YTICKS))
+                # short tick labels, whatever the scale (a power of ten goes above the
+                # axis): the fixed margins hold them
+                ax.ticklabel_format(axis="y", scilimits=_PLAIN_POWERS)
+    # sharex shares the locator: set once, it serves every panel
+    axes[-1][0].xaxis.set_major_locator(InViewLocator(_XTICKS, steps=_XSTEPS))
     axes[-1][0].set_xlabel("t [s]")
     axes[-1][1].set_xlabel("t [s]")
-    axes[0][0].set_title("link side (joint effort)")
-    axes[0][1].set_title("motor side")
+    for column, heading in enumerate(("link side (joint effort)", "motor side")):
+        top = axes[0][column]
+        # y given: a fixed place, not one searched among the tick labels' boxes
+        top.set_title(heading, y=1.0, pad=_TITLE_PAD)
+        entries = legends[column]
+        if entries:  # between the column's title and its top panel, over no data
+            box = top.get_position()
+            figure.legend(
+                list(entries.values()),
+                list(entries),
+                loc="lower center",
+                bbox_to_anchor=(0.5 * (box.x0 + box.x1), box.y1),
+                ncols=len(entries),
+                fontsize="small",
+                frameon=False,
+                borderaxespad=_LEGEND_GAP,
+            )
     if title:
-        figure.suptitle(title)
+        figure.suptitle(title, y=1 - _TITLE_DROP / height, va="top")
     with atomic_path(path) as temporary:
-        figure.savefig(temporary, format=path.suffix.lower()[1:], dpi=110)
+        suffix = path.suffix.lower()
+        if suffix == ".png":
+            pil = {"compress_level": _PNG_COMPRESSION}
+            figure.savefig(temporary, format="png", pil_kwargs=pil)
+        else:
+            figure.savefig(temporary, format=suffix[1:])
+
+
+def _draw_joint(
+    panels: Sequence[Axes],
+    legends: tuple[dict[str, Artist], dict[str, Artist]],
+    t: np.ndarray,
+    tau: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    name: str,
+    linear: bool,
+    effort_limit: float,
+    drive: Drive | None,
+) -> None:
+    """Draw one joint's row: link-side effort and limits, motor torque and pull-out.
+
+    Args:
+        panels: the row's two matplotlib Axes (link side, motor side).
+        legends: label -> first line drawn with it, for each column; filled here.
+        t: times [s], shape (n,).
+        tau: link-side effort [N·m or N], shape (n,).
+        qd: joint rate [rad/s or m/s], shape (n,).
+        qdd: joint acceleration [rad/s² or m/s²], shape (n,).
+        name: joint name.
+        linear: a prismatic joint (effort in N).
+        effort_limit: URDF effort limit [N·m or N]; not drawn when infinite.
+        drive: the joint's drive, or None (the motor panel says so).
+    """
+    left, right = panels
+    series = [tau]
+    if drive is not None:
+        series += [
+            motor_torque(tau, qdd, drive),
+            drive.motor.available_torque(motor_speed(qd, drive)),
+        ]
+        if drive.linear:
+            series.append(available_effort(qd, drive))
+    tt, *reduced = envelope(t, *series)
+    (line,) = left.plot(tt, reduced[0], color="C0", lw=1)
+    legends[0].setdefault("link-side effort", line)
+    if math.isfinite(effort_limit):
+        for sign in (1, -1):
+            line = left.axhline(sign * effort_limit, color="C3", ls="--", lw=1)
+        legends[0].setdefault("URDF effort limit", line)
+    if drive is not None and drive.linear:
+        (line,) = left.plot(tt, reduced[3], color="C2", ls=":", lw=1)
+        left.plot(tt, -reduced[3], color="C2", ls=":", lw=1)
+        legends[0].setdefault("drive thrust at speed", line)
+    left.set_ylabel(f"{name} {'force' if linear else 'torque'} [{'N' if linear else 'N·m'}]")
+    if drive is None:
+        right.text(
+            0.5,
+            0.5,
+            "no motor in the motors file",
+            ha="center",
+            va="center",
+            transform=right.transAxes,
+        )
+        right.set_yticks([])
+        return
+    (line,) = right.plot(tt, reduced[1], color="C1", lw=1)
+    legends[1].setdefault("motor torque (with rotor)", line)
+    (line,) = right.plot(tt, reduced[2], color="C3", ls="--", lw=1)
+    right.plot(tt, -reduced[2], color="C3", ls="--", lw=1)
+    legends[1].setdefault("pull-out at speed", line)
+    right.set_ylabel(f"{drive.motor.name} [N·m]")

@@ -1,1 +1,76 @@
-"""panelbot.singularity.measures."""
+"""Singularities of a robot's task Jacobian: measures, flags along trajectories, singular sets.
+
+* :mod:`~panelbot.singularity.measures`: measures of Jacobian stacks (σ_rank, det J,
+  manipulability, condition number, the SVD-free near-singular flag);
+* :mod:`~panelbot.singularity.along`: the robot-level side (generic rank, sampling box, σ or
+  flags at every trajectory sample, in bounded memory);
+* :mod:`~panelbot.singularity.sets`: the joint-space sweep that finds and classifies singular
+  sets, with :mod:`~panelbot.singularity.lost_motion` putting the lost motion in words;
+* :mod:`~panelbot.singularity.symbolic`: closed-form determinants (needs the ``symbolic``
+  extra; sympy is imported only when one is computed).
+
+The all-measures function :func:`panelbot.singularity.measures.measures` is not re-exported:
+its name is the name of its module.
+"""
+
+from panelbot.singularity.along import (
+    generic_rank,
+    measures_along,
+    near_singular_along,
+    robot_jacobian_fn,
+    sampling_box,
+    sigma_min_along,
+)
+from panelbot.singularity.lost_motion import describe_lost_motion, null_directions
+from panelbot.singularity.measures import (
+    ROWS,
+    condition_number,
+    det,
+    manipulability,
+    near_singular,
+    numeric_rank,
+    row_slice,
+    select_rows,
+    sigma_min,
+    sigma_rank,
+    singular_values,
+)
+from panelbot.singularity.sets import SingularSet, Sweep, sweep, wrap_angle
+from panelbot.singularity.symbolic import (
+    chain,
+    formula_string,
+    jacobian_determinant,
+    maximal_minors,
+    symbolic_jacobian,
+)
+
+__all__ = [
+    "ROWS",
+    "SingularSet",
+    "Sweep",
+    "chain",
+    "condition_number",
+    "describe_lost_motion",
+    "det",
+    "formula_string",
+    "generic_rank",
+    "jacobian_determinant",
+    "manipulability",
+    "maximal_minors",
+    "measures_along",
+    "near_singular",
+    "near_singular_along",
+    "null_directions",
+    "numeric_rank",
+    "robot_jacobian_fn",
+    "row_slice",
+    "sampling_box",
+    "select_rows",
+    "sigma_min",
+    "sigma_min_along",
+    "sigma_rank",
+    "singular_values",
+    "sweep",
+    "symbolic_jacobian",
+    "wrap_angle",
+]

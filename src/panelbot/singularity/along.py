@@ -11,9 +11,11 @@ for a six-joint arm's full Jacobian.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from panelbot.exceptions import InputError
 from panelbot.singularity.measures import (
@@ -24,6 +26,9 @@ from panelbot.singularity.measures import (
     select_rows,
     sigma_rank,
 )
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 #: Samples per Jacobian block in :func:`near_singular_along`.
 ALONG_BLOCK = 65536
@@ -55,12 +60,12 @@ def generic_rank(
     return int(numeric_rank(jacobian_fn(q), rows).max())
 
 
-def robot_jacobian_fn(robot, frame: str = "tool0") -> Callable[[np.ndarray], np.ndarray]:
+def robot_jacobian_fn(robot: Robot, frame: str = "tool0") -> Callable[[np.ndarray], np.ndarray]:
     """Jacobian callable of a robot: q (..., nv) [m or rad] -> world-aligned J (..., 6, nv)."""
     return lambda q: robot.jacobian(q, frame=frame, reference="world")
 
 
-def sampling_box(robot, within_limits: bool = False) -> tuple[np.ndarray, np.ndarray]:
+def sampling_box(robot: Robot, within_limits: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Box of configurations to sample: (−π, π] for revolute joints, limits for prismatic ones.
 
     Args:
@@ -82,7 +87,7 @@ def sampling_box(robot, within_limits: bool = False) -> tuple[np.ndarray, np.nda
 
 
 def sigma_min_along(
-    robot, q: np.ndarray, tolerance: float, rows: str = "full", frame: str = "tool0"
+    robot: Robot, q: np.ndarray, tolerance: float, rows: str = "full", frame: str = "tool0"
 ) -> tuple[np.ndarray, np.ndarray]:
     """σ_rank of the tool Jacobian and a near-singular flag at every trajectory sample.
 
@@ -102,7 +107,7 @@ def sigma_min_along(
 
 
 def measures_along(
-    robot, q: np.ndarray, rows: str = "full", frame: str = "tool0", with_det: bool = True
+    robot: Robot, q: np.ndarray, rows: str = "full", frame: str = "tool0", with_det: bool = True
 ) -> tuple[np.ndarray | None, np.ndarray]:
     """Det J (square rows only) and σ_rank at every sample, in bounded memory.
 
@@ -132,7 +137,7 @@ def measures_along(
     return determinant, sigma
 
 
-def _task_rank(robot, frame: str, rows: str) -> int:
+def _task_rank(robot: Robot, frame: str, rows: str) -> int:
     """Generic rank of the task rows over the full sampling box; also checks frame and rows.
 
     Recomputed per call on purpose: 16 Jacobians and SVDs (well under a millisecond) against
@@ -141,14 +146,16 @@ def _task_rank(robot, frame: str, rows: str) -> int:
     return generic_rank(robot_jacobian_fn(robot, frame), *sampling_box(robot), rows=rows)
 
 
-def _check_q(robot, q) -> np.ndarray:
+def _check_q(robot: Robot, q: ArrayLike) -> np.ndarray:
     q = np.atleast_2d(np.asarray(q, dtype=float))
     if q.ndim != 2 or q.shape[1] != robot.nv:
         raise InputError(f"q must have shape (N, {robot.nv}), got {q.shape}")
     return q
 
 
-def _jacobian_blocks(robot, q: np.ndarray, frame: str):
+def _jacobian_blocks(
+    robot: Robot, q: np.ndarray, frame: str
+) -> Iterator[tuple[slice, np.ndarray]]:
     """Yield ``(slice, J_world)`` over checked q (N, nv) in blocks, J in one reused buffer."""
     from panelbot.core.kinematics import frame_jacobian
 
@@ -161,7 +168,7 @@ def _jacobian_blocks(robot, q: np.ndarray, frame: str):
 
 
 def near_singular_along(
-    robot, q: np.ndarray, tolerance: float, rows: str = "full", frame: str = "tool0"
+    robot: Robot, q: np.ndarray, tolerance: float, rows: str = "full", frame: str = "tool0"
 ) -> np.ndarray:
     """Near-singular flag of the task Jacobian at every trajectory sample, without an SVD.
 

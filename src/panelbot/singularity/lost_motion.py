@@ -9,9 +9,15 @@ stay constant over the set's configurations.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from panelbot.singularity.measures import ROWS, select_rows
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 #: A direction counts as constant in a frame (or as an axis) within this [1].
 DIRECTION_TOL = 1e-6
@@ -19,7 +25,7 @@ DIRECTION_TOL = 1e-6
 NEIGHBOUR_STEP = 1e-4
 
 
-def _direction_words(robot, q: np.ndarray, vectors: np.ndarray) -> str:
+def _direction_words(robot: Robot, q: np.ndarray, vectors: np.ndarray) -> str:
     """Name world directions (M, 3) at configurations q (M, n) in a frame where they are constant.
 
     Frames are tried in the robot's order (the root link first); the sign is free.
@@ -66,7 +72,14 @@ def null_directions(
     return w[:, :3], w[:, 3:]
 
 
-def describe_lost_motion(robot, q, rows: str, rank: int, fixed, frame: str = "tool0") -> str:
+def describe_lost_motion(
+    robot: Robot,
+    q: np.ndarray,
+    rows: str,
+    rank: int,
+    fixed: Iterable[int],
+    frame: str = "tool0",
+) -> str:
     """The motion lost at singular configurations ``q`` of one set, in words.
 
     Args:

@@ -12,12 +12,13 @@ at almost every configuration (six for a 6-DoF arm's full Jacobian, but three fo
 arm's full Jacobian). :func:`sigma_rank` is the singular value that vanishes there, and
 :func:`near_singular` tells ``σ_rank < tolerance`` without an SVD. Functions of a robot (its
 generic rank, sampling box, and σ or flags along a trajectory) are in
-:mod:`panelbot.singularity.along` and can be imported from here as well.
+:mod:`panelbot.singularity.along`; :mod:`panelbot.singularity` exports both.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -164,7 +165,9 @@ def manipulability(jacobian: np.ndarray, rows: str = "full") -> np.ndarray:
     return np.prod(_svdvals(block), axis=-1)
 
 
-def condition_number(jacobian: np.ndarray, rows: str = "full", rank: int | None = None):
+def condition_number(
+    jacobian: np.ndarray, rows: str = "full", rank: int | None = None
+) -> np.ndarray:
     """Condition number σmax/σ_rank of the selected rows (inf where σ_rank is zero).
 
     Args:
@@ -183,7 +186,9 @@ def condition_number(jacobian: np.ndarray, rows: str = "full", rank: int | None 
         return np.where(sv[..., rank - 1] > 0, sv[..., 0] / sv[..., rank - 1], np.inf)
 
 
-def measures(jacobian: np.ndarray, rows: str = "full", rank: int | None = None) -> dict:
+def measures(
+    jacobian: np.ndarray, rows: str = "full", rank: int | None = None
+) -> dict[str, np.ndarray]:
     """All measures from one SVD: ``sigma_min`` (σ_rank), ``manipulability``, ``condition``.
 
     Args:
@@ -211,7 +216,7 @@ def measures(jacobian: np.ndarray, rows: str = "full", rank: int | None = None) 
     return out
 
 
-def numeric_rank(jacobian: np.ndarray, rows: str = "full", rtol: float = RANK_RTOL):
+def numeric_rank(jacobian: np.ndarray, rows: str = "full", rtol: float = RANK_RTOL) -> np.ndarray:
     """Rank of each selected-rows block, counting singular values above ``rtol``·σmax.
 
     Args:
@@ -274,7 +279,9 @@ def near_singular(
     return flags.reshape(block.shape[:-2])
 
 
-def _gram_not_above(a: np.ndarray, tol: float, work) -> tuple[np.ndarray, np.ndarray]:
+def _gram_not_above(
+    a: np.ndarray, tol: float, work: Sequence[np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
     """For a (b, p, s) stack: (λmin(aᵀa) <= tol², samples the Gram test cannot resolve)."""
     b, p, s = a.shape
     cols, gram, scratch = (w[..., :b] for w in work)  # (s, p, b), (s, s, b): long inner loops

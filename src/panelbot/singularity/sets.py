@@ -17,12 +17,20 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from panelbot.singularity.along import generic_rank, robot_jacobian_fn, sampling_box
 from panelbot.singularity.lost_motion import describe_lost_motion
 from panelbot.singularity.measures import row_slice, select_rows, sigma_rank, singular_values
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
+
+#: A sampling box: ``(lower, upper)`` [m or rad], (n,) each.
+Box = tuple[np.ndarray, np.ndarray]
 
 #: Starting samples of the line scans.
 SCAN_STARTS = 6
@@ -37,7 +45,7 @@ SNAP_TOL = 1e-9
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 
 
-def wrap_angle(angle: np.ndarray) -> np.ndarray:
+def wrap_angle(angle: ArrayLike) -> np.ndarray:
     """Wrap angles [rad] to (−π, π]."""
     wrapped = np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2 * np.pi)
     wrapped = np.where(np.abs(np.abs(wrapped) - np.pi) < SNAP_TOL, np.pi, wrapped)
@@ -77,29 +85,43 @@ class Sweep:
     singular_points: np.ndarray
     sets: list[SingularSet]
     unexplained: int
-    box: tuple[np.ndarray, np.ndarray]
+    box: Box
 
 
 class _Objective:
     """q (..., n) -> (σ_rank, det J or None) of the selected rows."""
 
-    def __init__(self, fn, rank: int, rows: str, square: bool, tolerance: float):
+    def __init__(
+        self,
+        fn: Callable[[np.ndarray], np.ndarray],
+        rank: int,
+        rows: str,
+        square: bool,
+        tolerance: float,
+    ) -> None:
         self.fn, self.rank, self.rows, self.square = fn, rank, rows, square
         self.tolerance = tolerance
 
-    def __call__(self, q):
+    def __call__(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         jac = self.fn(q)
         sigma = sigma_rank(jac, self.rank, self.rows)
         return sigma, (np.linalg.det(select_rows(jac, self.rows)) if self.square else None)
 
 
-def _refine(evaluate, base, joint, a, b, use_det):
+def _refine(
+    evaluate: _Objective,
+    base: np.ndarray,
+    joint: int,
+    a: np.ndarray,
+    b: np.ndarray,
+    use_det: bool,
+) -> tuple[np.ndarray, np.ndarray]:
     """Refine brackets [a, b] of ``joint`` at configurations ``base`` (K, n), vectorised."""
     base = base.copy()
     a, b = a.copy(), b.copy()
     rows = np.arange(len(base))
 
-    def at(x):
+    def at(x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         base[rows, joint] = x
         return evaluate(base)
 
@@ -108,6 +130,7 @@ def _refine(evaluate, base, joint, a, b, use_det):
         for _ in range(REFINE_ITERATIONS):
             mid = 0.5 * (a + b)
             _, dm = at(mid)
+            assert da is not None and dm is not None  # use_det only for square rows
             left = np.sign(dm) == np.sign(da)
             a, da = np.where(left, mid, a), np.where(left, dm, da)
             b = np.where(left, b, mid)
@@ -123,7 +146,16 @@ def _refine(evaluate, base, joint, a, b, use_det):
     return base, sigma  # ``base`` is this call's own copy, now at the refined values
 
 
-def _line_scans(evaluate, starts, joints, box, grid_points, square, rng, progress):
+def _line_scans(
+    evaluate: _Objective,
+    starts: np.ndarray,
+    joints: list[int],
+    box: Box,
+    grid_points: int,
+    square: bool,
+    rng: np.random.Generator,
+    progress: Callable[[int, int], None] | None,
+) -> np.ndarray:
     """Singular configurations found along coordinate lines through ``starts``."""
     lo, hi = box
     found = []
@@ -141,6 +173,7 @@ def _line_scans(evaluate, starts, joints, box, grid_points, square, rng, progres
         step = grid[1] - grid[0]
         brackets = []  # (start index, a, b, use_det)
         if square:
+            assert d is not None  # evaluate gives det J for square rows
             s, g = np.nonzero(np.sign(d[:, :stop]) != np.sign(d[:, nxt[:stop]]))
             brackets.append((s, grid[g], grid[g] + step, True))
         prv = np.roll(np.arange(grid_points), 1)
@@ -161,7 +194,7 @@ def _line_scans(evaluate, starts, joints, box, grid_points, square, rng, progres
     return np.concatenate(found) if found else np.empty((0, starts.shape[1]))
 
 
-def _resample(fixed, box, rng, m):
+def _resample(fixed: dict[int, float], box: Box, rng: np.random.Generator, m: int) -> np.ndarray:
     lo, hi = box
     q = rng.uniform(lo, hi, size=(m, len(lo)))
     for k, v in fixed.items():
@@ -169,7 +202,13 @@ def _resample(fixed, box, rng, m):
     return q
 
 
-def _classify(point, evaluate, box, rng, order):
+def _classify(
+    point: np.ndarray,
+    evaluate: _Objective,
+    box: Box,
+    rng: np.random.Generator,
+    order: list[int],
+) -> dict[int, float]:
     """Greedily free joints of a singular ``point`` while it stays singular; keep the rest."""
     fixed = {k: float(point[k]) for k in range(len(point))}
     for j in order:
@@ -181,7 +220,7 @@ def _classify(point, evaluate, box, rng, order):
 
 
 def sweep(
-    robot,
+    robot: Robot,
     rows: str = "full",
     grid_joints: list[int] | None = None,
     grid_points: int = 73,

@@ -16,14 +16,19 @@ from __future__ import annotations
 
 import itertools
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from typing import Any
 
 from panelbot.exceptions import InputError, ModelError
 
 #: Largest relative error accepted when an URDF number is replaced by an exact one.
 EXACT_TOL = 1e-12
 
+#: A sympy object (expression, symbol or Matrix); sympy ships no type information.
+Sym = Any
 
-def _sympy():
+
+def _sympy() -> Any:
     try:
         import sympy
     except ImportError:  # pragma: no cover - exercised only without the extra
@@ -31,7 +36,7 @@ def _sympy():
     return sympy
 
 
-def _exact(text: str | None, default: str):
+def _exact(text: str | None, default: str) -> list[Sym]:
     sp = _sympy()
     values = []
     for word in (text or default).split():
@@ -45,18 +50,34 @@ def _exact(text: str | None, default: str):
 
 def chain(urdf_text: str, frame: str = "tool0") -> list[ET.Element]:
     """URDF ``<joint>`` elements from the root link to link ``frame``, root first."""
-    root = ET.fromstring(urdf_text)
-    by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
+    try:
+        root = ET.fromstring(urdf_text)
+    except ET.ParseError as error:
+        raise ModelError(f"malformed URDF: {error}") from None
+    by_child = {_link_of(j, "child"): j for j in root.findall("joint")}
     if frame not in by_child and frame not in {link.get("name") for link in root.findall("link")}:
         raise ModelError(f"no link named {frame!r} in the URDF")
     joints, link = [], frame
     while link in by_child:
         joints.append(by_child[link])
-        link = joints[-1].find("parent").get("link")
+        link = _link_of(joints[-1], "parent")
     return joints[::-1]
 
 
-def _rpy(r, p, y):
+def _link_of(joint: ET.Element, tag: str) -> str:
+    """The ``link`` attribute of a joint's ``<parent>`` or ``<child>``, or a ModelError."""
+    element = joint.find(tag)
+    link = None if element is None else element.get("link")
+    if not link:
+        raise ModelError(f"joint {joint.get('name')!r} has no <{tag} link=...>")
+    return link
+
+
+def _rpy(r: Sym, p: Sym, y: Sym) -> Sym:
+    # The exact twin of panelbot.core.rotations.rpy_matrix (Rz·Ry·Rx, the URDF convention),
+    # kept here: that helper computes in floats, where cos(pi/2) is 6e-17 instead of 0, and
+    # the polynomials would no longer reduce and factor exactly.
+    # tests/core/test_rotations.py checks that the two agree.
     sp = _sympy()
     rx = sp.Matrix([[1, 0, 0], [0, sp.cos(r), -sp.sin(r)], [0, sp.sin(r), sp.cos(r)]])
     ry = sp.Matrix([[sp.cos(p), 0, sp.sin(p)], [0, 1, 0], [-sp.sin(p), 0, sp.cos(p)]])
@@ -64,7 +85,9 @@ def _rpy(r, p, y):
     return rz * ry * rx
 
 
-def symbolic_jacobian(urdf_text: str, frame: str = "tool0", joint_names=None):
+def symbolic_jacobian(
+    urdf_text: str, frame: str = "tool0", joint_names: Sequence[str] | None = None
+) -> tuple[Sym, tuple[Sym, ...], tuple[Sym, ...], tuple[Sym, ...]]:
     """Geometric Jacobian of ``frame`` (world axes, origin at the frame) as polynomials.
 
     Args:
@@ -79,7 +102,7 @@ def symbolic_jacobian(urdf_text: str, frame: str = "tool0", joint_names=None):
     """
     sp = _sympy()
     joints = chain(urdf_text, frame)
-    moving = [j.get("name") for j in joints if j.get("type") != "fixed"]
+    moving = [j.get("name", "") for j in joints if j.get("type") != "fixed"]
     names = list(joint_names) if joint_names is not None else moving
     n = len(names)
     q = sp.symbols(f"q1:{n + 1}", real=True)
@@ -99,7 +122,9 @@ def symbolic_jacobian(urdf_text: str, frame: str = "tool0", joint_names=None):
         axis_el = joint.find("axis")
         axis = sp.Matrix(_exact(None if axis_el is None else axis_el.get("xyz"), "1 0 0"))
         axis = axis / sp.sqrt(axis.dot(axis))
-        i = names.index(joint.get("name"))
+        if joint.get("name") not in names:
+            raise ModelError(f"joint {joint.get('name')!r} of the chain is not in joint_names")
+        i = names.index(joint.get("name", ""))
         columns[i] = (kind, pose_r * axis, pose_p)
         if kind == "prismatic":
             pose_p = pose_p + pose_r * axis * q[i]
@@ -116,7 +141,7 @@ def symbolic_jacobian(urdf_text: str, frame: str = "tool0", joint_names=None):
     return jac.applyfunc(lambda e: _reduce(e, c, s)), q, c, s
 
 
-def _reduce(expr, c, s):
+def _reduce(expr: Sym, c: Sequence[Sym], s: Sequence[Sym]) -> Sym:
     """Expand and reduce modulo c_i² + s_i² − 1 (degree ≤ 1 in every c_i)."""
     sp = _sympy()
     expr = sp.expand(expr)
@@ -126,10 +151,10 @@ def _reduce(expr, c, s):
     return sp.expand(expr)
 
 
-def _det(block, c, s):
-    """Division-free determinant: Laplace expansion over column subsets, reduced per step."""
+def _det(block: Sym, c: Sequence[Sym], s: Sequence[Sym]) -> Sym:
+    """Division-free det of a square block: Laplace expansion over column subsets, reduced."""
     n = block.shape[0]
-    minors = {(): 1}
+    minors: dict[tuple[int, ...], Sym] = {(): 1}
     for row in range(n):
         minors = {
             cols: _reduce(
@@ -143,10 +168,10 @@ def _det(block, c, s):
             )
             for cols in itertools.combinations(range(block.shape[1]), row + 1)
         }
-    return minors[tuple(range(block.shape[1]))] if block.shape[1] == n else minors
+    return minors[tuple(range(n))]
 
 
-def _to_trig(expr, q, c, s):
+def _to_trig(expr: Sym, q: Sequence[Sym], c: Sequence[Sym], s: Sequence[Sym]) -> Sym:
     sp = _sympy()
     return expr.subs(
         {
@@ -156,7 +181,9 @@ def _to_trig(expr, q, c, s):
     )
 
 
-def _selected_rows(urdf_text: str, rows: str, frame: str, joint_names):
+def _selected_rows(
+    urdf_text: str, rows: str, frame: str, joint_names: Sequence[str] | None
+) -> tuple[Sym, tuple[Sym, ...], tuple[Sym, ...], tuple[Sym, ...]]:
     """``(rows of J, q, c, s)``; ``rows`` is checked before the (slow) symbolic Jacobian."""
     from panelbot.singularity.measures import row_slice
 
@@ -166,8 +193,11 @@ def _selected_rows(urdf_text: str, rows: str, frame: str, joint_names):
 
 
 def jacobian_determinant(
-    urdf_text: str, rows: str = "full", frame: str = "tool0", joint_names=None
-):
+    urdf_text: str,
+    rows: str = "full",
+    frame: str = "tool0",
+    joint_names: Sequence[str] | None = None,
+) -> Sym:
     """Factored determinant of the selected rows, in terms of ``sin(q_i)``, ``cos(q_i)``.
 
     Square rows give det J. Other shapes give the Gram determinant det(J Jᵀ) (more rows
@@ -192,7 +222,9 @@ def jacobian_determinant(
     return _to_trig(sp.factor(_reduce(total, c, s)), q, c, s)
 
 
-def _minors(block, size: int, c, s) -> dict:
+def _minors(
+    block: Sym, size: int, c: Sequence[Sym], s: Sequence[Sym]
+) -> dict[tuple[tuple[int, ...], tuple[int, ...]], Sym]:
     m, n = block.shape
     out = {}
     for rows_ in itertools.combinations(range(m), size):
@@ -201,7 +233,12 @@ def _minors(block, size: int, c, s) -> dict:
     return out
 
 
-def maximal_minors(urdf_text: str, rows: str = "position", frame: str = "tool0", joint_names=None):
+def maximal_minors(
+    urdf_text: str,
+    rows: str = "position",
+    frame: str = "tool0",
+    joint_names: Sequence[str] | None = None,
+) -> dict[tuple[int, ...], Sym]:
     """Factored maximal minors of the selected rows: the rank drops where all of them vanish.
 
     Args:
@@ -224,6 +261,6 @@ def maximal_minors(urdf_text: str, rows: str = "position", frame: str = "tool0",
     return out
 
 
-def formula_string(expr) -> str:
+def formula_string(expr: Sym) -> str:
     """The sympy string of an expression (``str``, stable across runs)."""
     return str(expr)

@@ -106,7 +106,9 @@ def write_columns(
             _wait(pid, check=False)
 
 
-def _formatted(parts, start: int, stop: int, row_format: str, width: int) -> Iterator[str]:
+def _formatted(
+    parts: Sequence[np.ndarray], start: int, stop: int, row_format: str, width: int
+) -> Iterator[str]:
     """The CSV text of rows ``start:stop``, one block of rows at a time."""
     chunk = np.empty((min(BLOCK_ROWS, max(stop - start, 0)), width))  # reused: no page faults
     for begin in range(start, stop, BLOCK_ROWS):
@@ -118,7 +120,9 @@ def _formatted(parts, start: int, stop: int, row_format: str, width: int) -> Ite
         yield (row_format * rows) % tuple(chunk[:rows].ravel().tolist())
 
 
-def _spawn(parts, start: int, stop: int, row_format: str, width: int):
+def _spawn(
+    parts: Sequence[np.ndarray], start: int, stop: int, row_format: str, width: int
+) -> tuple[int, IO[str]]:
     """Fork a helper that formats rows ``start:stop`` into a temporary file; (pid, file)."""
     # Text mode without newline translation: the helper's bytes are exactly what it formats.
     spill = tempfile.TemporaryFile("w+", encoding="utf-8", newline="")

@@ -11,12 +11,17 @@ linearly). The joint vias are then joined by :func:`panelbot.trajectory.quintic.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from panelbot.core.rotations import skew
+from panelbot.core.rotations import exp3, log3
+from panelbot.exceptions import PanelbotError
 from panelbot.ik import solver as ik
 from panelbot.ik.closed_form import geometry_of
+
+if TYPE_CHECKING:
+    from panelbot.model.robot import Robot
 
 #: Slack [steps] of the step count of a line: ceil(length / line_step − slack).
 LINE_COUNT_SLACK = 1e-6
@@ -47,16 +52,15 @@ class Via:
     label: str = ""
 
 
-def _exp3(w: np.ndarray) -> np.ndarray:
-    """Rotation of rotation vector ``w`` (axis·angle [rad], (3,)), by Rodrigues; (3, 3)."""
-    angle = np.linalg.norm(w)
-    k = skew(w)
-    if angle < 1e-12:  # first order: the series terms left are below rounding
-        return np.eye(3) + k
-    return np.eye(3) + np.sin(angle) / angle * k + (1 - np.cos(angle)) / angle**2 * k @ k
-
-
-def _solve_via(robot, via: Via, position, rotation, approach, previous, frame) -> np.ndarray:
+def _solve_via(
+    robot: Robot,
+    via: Via,
+    position: np.ndarray,
+    rotation: np.ndarray | None,
+    approach: np.ndarray | None,
+    previous: np.ndarray | None,
+    frame: str,
+) -> np.ndarray:
     n_random = 0 if geometry_of(robot, frame) is not None else 8  # branches suffice
     result = ik.solve(
         robot, position, rotation, approach, q_ref=previous, frame=frame, n_random=n_random
@@ -67,7 +71,9 @@ def _solve_via(robot, via: Via, position, rotation, approach, previous, frame) -
         raise ik.IKError(error.reason, f"via {via.label}: {error}") from None
 
 
-def resolve_vias(robot, vias: list[Via], frame="tool0", line_step=0.002):
+def resolve_vias(
+    robot: Robot, vias: list[Via], frame: str = "tool0", line_step: float = 0.002
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Turn via points into joint vias, adding the intermediate vias of straight lines.
 
     Args:
@@ -81,12 +87,17 @@ def resolve_vias(robot, vias: list[Via], frame="tool0", line_step=0.002):
 
     Raises:
         IKError: a via point has no solution (its label and the reason in the message).
+        PanelbotError: a via has neither joint values nor a tool position.
     """
-    qs, durations, stops = [], [], []
+    qs: list[np.ndarray] = []
+    durations: list[float] = []
+    stops: list[bool] = []
     for via in vias:
         previous = qs[-1] if qs else None
         if via.q is not None:
             steps = [np.asarray(via.q, dtype=float)]
+        elif via.position is None:
+            raise PanelbotError(f"via {via.label}: give joint values q or a tool position")
         elif via.line and previous is not None:
             start = robot.fk(previous, frame)
             # a length that is a whole number of steps must not gain one from FK round-off
@@ -94,10 +105,10 @@ def resolve_vias(robot, vias: list[Via], frame="tool0", line_step=0.002):
             count = max(1, int(np.ceil(length / line_step - LINE_COUNT_SLACK)))
             steps, turn = [], None
             if via.rotation is not None:
-                turn = ik.log3(start[:3, :3].T @ via.rotation)
+                turn = log3(start[:3, :3].T @ via.rotation)
             for f in np.arange(1, count + 1) / count:
                 position = start[:3, 3] + f * (via.position - start[:3, 3])
-                rot = None if turn is None else start[:3, :3] @ _exp3(f * turn)
+                rot = None if turn is None else start[:3, :3] @ exp3(f * turn)
                 app = None if via.approach is None else (1 - f) * start[:3, 0] + f * via.approach
                 steps.append(
                     _solve_via(

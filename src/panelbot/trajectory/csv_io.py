@@ -21,6 +21,7 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -55,7 +56,9 @@ class Trajectory:
         return row + 2
 
 
-def _fail(source: str, message: str, line: int | None = None, column: str | None = None):
+def _fail(
+    source: str, message: str, line: int | None = None, column: str | None = None
+) -> NoReturn:
     where = source
     if line is not None:
         where += f", line {line}"
@@ -104,6 +107,7 @@ def parse_header(
     if all(_is_number(name) for name in names):
         _fail(source, f"no header: the first line is numbers; expected t,q1..q{n_joints}", line=1)
     index: dict[str, int] = {}
+    kinds: dict[str, tuple[str, str]] = {}  # name -> (prefix, digits)
     for position, name in enumerate(names):
         if name in index:
             message = f"duplicate column '{name}' (also column {index[name] + 1})"
@@ -115,12 +119,12 @@ def parse_header(
             expected = f"t, q1..q{n_joints}, optionally qd1..qd{n_joints} and qdd1..qdd{n_joints}"
             _fail(source, f"unknown column '{name}' (expected {expected})", 1, str(position + 1))
         index[name] = position
-    found = sorted(int(name[1:]) for name in index if _COLUMN.match(name).group(1) == "q")
+        kinds[name] = prefix, digits
+    found = sorted(int(digits) for prefix, digits in kinds.values() if prefix == "q")
     if found and max(found) != n_joints and found == list(range(1, len(found) + 1)):
         message = f"{len(found)} position columns (q1..q{len(found)}) but the model has "
         _fail(source, message + f"{n_joints} joints", line=1)
-    for name in index:
-        prefix, number = _COLUMN.match(name).groups()
+    for name, (prefix, number) in kinds.items():
         if prefix != "t" and int(number) > n_joints:
             message = f"unknown column '{name}': the model has {n_joints} joints"
             _fail(source, message, line=1, column=str(index[name] + 1))

@@ -15,9 +15,9 @@ Accuracy (h the local sample spacing):
   (at the very first sample q̈ ≈ (5/6) h³ |q⁽⁵⁾|);
 * rounding: about ε·|q|/h in q̇ and ε·|q|/h² in q̈ (ε = 2.2e-16), negligible for h > 1e-5 s.
 
-Tests (tests/test_derivatives.py) hold a densely sampled rest-to-rest quintic and a sine,
-on uniform and jittered grids, to the tolerances stated there. The method does not smooth:
-measured (noisy) positions should be filtered first, since noise of size σ becomes
+Tests (tests/trajectory/test_derivatives.py) hold a densely sampled rest-to-rest quintic and
+a sine, on uniform and jittered grids, to the tolerances stated there. The method does not
+smooth: measured (noisy) positions should be filtered first, since noise of size σ becomes
 ≈ σ/h in q̇ and ≈ σ/h² in q̈.
 """
 

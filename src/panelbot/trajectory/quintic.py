@@ -16,13 +16,17 @@ The first and last vias, and every via marked ``stop``, have q̇ = q̈ = 0. Cart
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from panelbot.exceptions import InputError
 
 RULES = ("min-jerk", "heuristic")
+#: The values at both ends of segments, ``(q0, q1, v0, v1, a0, a1)``, each (..., n).
+Ends = Sequence[np.ndarray]
 
 
 #: Quintic Hermite basis in s ∈ [0, 1]: row b gives the power coefficients (s⁰..s⁵) of the
@@ -49,7 +53,7 @@ def _hermite(s: np.ndarray, order: int) -> np.ndarray:
     return np.einsum("bk,k...->b...", coefficients, np.array(powers))
 
 
-def _combine(basis, t, order, ends):
+def _combine(basis: np.ndarray, t: np.ndarray, order: int, ends: Ends) -> np.ndarray:
     """The ``order``-th time derivative of segments from their basis at s (``_hermite``).
 
     Args:
@@ -69,7 +73,9 @@ def _combine(basis, t, order, ends):
     return value / t**order
 
 
-def _end_jets(q, v, a, durations):
+def _end_jets(
+    q: np.ndarray, v: np.ndarray, a: np.ndarray, durations: np.ndarray
+) -> list[np.ndarray]:
     """Jerk and snap at the start and end of every segment [unit/s³], [unit/s⁴], (K, n) each."""
     t = durations[:, None]
     ends = (q[:-1], q[1:], v[:-1], v[1:], a[:-1], a[1:])
@@ -80,7 +86,9 @@ def _end_jets(q, v, a, durations):
     return out  # jerk0, snap0, jerk1, snap1
 
 
-def via_derivatives(q, durations, rule="min-jerk", stops=None) -> tuple[np.ndarray, np.ndarray]:
+def via_derivatives(
+    q: ArrayLike, durations: ArrayLike, rule: str = "min-jerk", stops: ArrayLike | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Velocities and accelerations at the via points by ``rule``.
 
     Args:
@@ -144,26 +152,33 @@ class JointPath:
         """Via times [s], (K+1,), starting at 0."""
         return np.concatenate([[0.0], np.cumsum(self.durations)])
 
-    def segment_values(self, k: np.ndarray, s: np.ndarray):
+    def segment_values(
+        self, k: np.ndarray, s: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at local parameter s ∈ [0, 1] of segments k, each (len(s), n)."""
         t = self.durations[k][:, None]
         ends = (self.q[k], self.q[k + 1], self.qd[k], self.qd[k + 1], self.qdd[k], self.qdd[k + 1])
-        return tuple(_combine(_hermite(s, order)[..., None], t, order, ends) for order in range(3))
+        q, qd, qdd = (
+            _combine(_hermite(s, order)[..., None], t, order, ends) for order in range(3)
+        )
+        return q, qd, qdd
 
-    def sample(self, dt: float | None = None, count: int | None = None):
+    def sample(
+        self, dt: float | None = None, count: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Sample at period ``dt`` [s] (plus the exact end) or at ``count`` even times.
 
         Returns:
             ``(t, q, qd, qdd)``: times [s] (m,) and joint arrays (m, n) in SI units.
         """
         total = float(self.times[-1])
-        if (dt is None) == (count is None):
-            raise InputError("give exactly one of dt and count")
-        if dt is not None:
+        if dt is not None and count is None:
             t = np.arange(0.0, total, dt)
             t = np.append(t[t < total - 1e-9 * dt], total)
-        else:
+        elif count is not None and dt is None:
             t = np.linspace(0.0, total, int(count))
+        else:
+            raise InputError("give exactly one of dt and count")
         k = np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.durations) - 1)
         s = np.clip((t - self.times[k]) / self.durations[k], 0.0, 1.0)
         s[-1] = 1.0  # the last sample is exactly the last via
@@ -203,7 +218,9 @@ def _horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
     return out
 
 
-def quintic_path(q, durations, rule="min-jerk", stops=None) -> JointPath:
+def quintic_path(
+    q: ArrayLike, durations: ArrayLike, rule: str = "min-jerk", stops: ArrayLike | None = None
+) -> JointPath:
     """Join via points by quintic segments (see the module docstring for the rule).
 
     Args:
@@ -222,7 +239,7 @@ def quintic_path(q, durations, rule="min-jerk", stops=None) -> JointPath:
     return JointPath(q, qd, qdd, durations)
 
 
-def velocity_ratio(path: JointPath, velocity_limit) -> np.ndarray:
+def velocity_ratio(path: JointPath, velocity_limit: ArrayLike) -> np.ndarray:
     """Peak |q̇| over the URDF limit per segment and joint, (K, n); ≤ 1 means within limits.
 
     Args:
@@ -232,7 +249,12 @@ def velocity_ratio(path: JointPath, velocity_limit) -> np.ndarray:
     return path.peak_velocity() / np.asarray(velocity_limit, dtype=float)
 
 
-def scale_to_limits(path: JointPath, velocity_limit, rule="min-jerk", stops=None) -> JointPath:
+def scale_to_limits(
+    path: JointPath,
+    velocity_limit: ArrayLike,
+    rule: str = "min-jerk",
+    stops: ArrayLike | None = None,
+) -> JointPath:
     """Stretch segment durations (never shrink them) until every peak velocity is in limits.
 
     Each round stretches each offending segment by its own ratio, at most ×2 (via velocities

@@ -33,9 +33,11 @@ import math
 import os
 import tomllib
 from dataclasses import dataclass, field
+from typing import Any, NoReturn
 
 import numpy as np
 
+from panelbot.core.rotations import rpy_matrix
 from panelbot.exceptions import InputError
 from panelbot.files import read_text_file
 from panelbot.trajectory.cartesian import Via
@@ -57,30 +59,25 @@ class Task:
     line_step: float = 0.002
     frame: str = "tool0"
     name: str = ""
-    extra: dict = field(default_factory=dict)
-
-
-def rpy_matrix(rpy) -> np.ndarray:
-    """``Rz(yaw) Ry(pitch) Rx(roll)`` (the URDF convention) from angles [rad], (3, 3)."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
+    extra: dict[str, Any] = field(default_factory=dict)
 
 
 class _Reader:
-    def __init__(self, source: str):
+    def __init__(self, source: str) -> None:
         self.source = source
 
-    def fail(self, key: str, problem: str):
+    def fail(self, key: str, problem: str) -> NoReturn:
         raise InputError(f"{self.source}: {key}: {problem}")
 
-    def number(self, table: dict, key: str, where: str, positive=False, default=None):
+    def number(
+        self,
+        table: dict[str, Any],
+        key: str,
+        where: str,
+        positive: bool = False,
+        default: float | None = None,
+    ) -> float:
+        """``table[key]`` as a finite float; ``default`` when absent (None: a "missing" error)."""
         if key not in table:
             if default is None:
                 self.fail(f"{where}{key}", "missing")
@@ -96,7 +93,7 @@ class _Reader:
             self.fail(f"{where}{key}", f"must be > 0, got {value!r}")
         return float(value)
 
-    def vector(self, table: dict, key: str, where: str, length: int) -> np.ndarray:
+    def vector(self, table: dict[str, Any], key: str, where: str, length: int) -> np.ndarray:
         value = table[key]
         ok = isinstance(value, list) and all(
             isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
@@ -106,7 +103,7 @@ class _Reader:
             self.fail(f"{where}{key}", f"must be a list of {length} finite numbers, got {value!r}")
         return np.array(value, dtype=float)
 
-    def flag(self, table: dict, key: str, where: str) -> bool:
+    def flag(self, table: dict[str, Any], key: str, where: str) -> bool:
         value = table.get(key, False)
         if not isinstance(value, bool):
             self.fail(f"{where}{key}", f"must be true or false, got {value!r}")
@@ -157,41 +154,9 @@ def parse_task(text: str, source: str = "<string>", nq: int = 6) -> Task:
         read.fail("via", "need at least two [[via]] tables")
     vias = []
     for i, table in enumerate(vias_in):
-        where = f"via[{i}]."
         if not isinstance(table, dict):
             read.fail(f"via[{i}]", "must be a table ([[via]])")
-        for key in sorted(set(table) - VIA_KEYS):
-            read.fail(f"{where}{key}", f"unknown key (known: {', '.join(sorted(VIA_KEYS))})")
-        duration = read.number(table, "duration", where, positive=True, default=None if i else 0.0)
-        kwargs = {
-            "duration": duration,
-            "stop": read.flag(table, "stop", where),
-            "line": read.flag(table, "line", where),
-            "label": str(table.get("label", i)),
-        }
-        if ("q" in table) == ("position" in table):
-            read.fail(f"via[{i}]", "give exactly one of q (joints) and position (tool)")
-        if "q" in table:
-            if {"approach", "rpy"} & set(table) or kwargs["line"]:
-                read.fail(f"via[{i}]", "approach, rpy and line need a position, not q")
-            q = read.vector(table, "q", where, nq)
-            kwargs["q"] = q * np.where(np.arange(nq) == 0, 1.0, scale)  # joint 1 is the lift [m]
-        else:
-            kwargs["position"] = read.vector(table, "position", where, 3)
-            if ("approach" in table) == ("rpy" in table):
-                read.fail(f"via[{i}]", "a position needs exactly one of approach and rpy")
-            if "approach" in table:
-                approach = read.vector(table, "approach", where, 3)
-                if not np.linalg.norm(approach) > 0:
-                    read.fail(f"{where}approach", "must be a non-zero vector")
-                kwargs["approach"] = approach / np.linalg.norm(approach)
-            else:
-                kwargs["rotation"] = rpy_matrix(read.vector(table, "rpy", where, 3) * scale)
-        if i == 0 and kwargs["line"]:
-            read.fail(
-                f"{where}line", "the first via point has no previous one to draw a line from"
-            )
-        vias.append(Via(**kwargs))
+        vias.append(_via(read, table, i, nq, scale))
     return Task(
         source,
         vias,
@@ -201,6 +166,50 @@ def parse_task(text: str, source: str = "<string>", nq: int = 6) -> Task:
         line_step,
         str(task.get("frame", "tool0")),
         str(task.get("name", "")),
+    )
+
+
+def _via(read: _Reader, table: dict[str, Any], i: int, nq: int, scale: float) -> Via:
+    """The ``[[via]]`` table number ``i`` as a :class:`Via`; angles [rad] = value · ``scale``."""
+    where = f"via[{i}]."
+    for key in sorted(set(table) - VIA_KEYS):
+        read.fail(f"{where}{key}", f"unknown key (known: {', '.join(sorted(VIA_KEYS))})")
+    duration = read.number(table, "duration", where, positive=True, default=None if i else 0.0)
+    stop, line = read.flag(table, "stop", where), read.flag(table, "line", where)
+    label = str(table.get("label", i))
+    q: np.ndarray | None = None
+    position: np.ndarray | None = None
+    approach: np.ndarray | None = None
+    rotation: np.ndarray | None = None
+    if ("q" in table) == ("position" in table):
+        read.fail(f"via[{i}]", "give exactly one of q (joints) and position (tool)")
+    if "q" in table:
+        if {"approach", "rpy"} & set(table) or line:
+            read.fail(f"via[{i}]", "approach, rpy and line need a position, not q")
+        q = read.vector(table, "q", where, nq)
+        q = q * np.where(np.arange(nq) == 0, 1.0, scale)  # joint 1 is the lift [m]
+    else:
+        position = read.vector(table, "position", where, 3)
+        if ("approach" in table) == ("rpy" in table):
+            read.fail(f"via[{i}]", "a position needs exactly one of approach and rpy")
+        if "approach" in table:
+            approach = read.vector(table, "approach", where, 3)
+            if not np.linalg.norm(approach) > 0:
+                read.fail(f"{where}approach", "must be a non-zero vector")
+            approach = approach / np.linalg.norm(approach)
+        else:
+            rotation = rpy_matrix(read.vector(table, "rpy", where, 3) * scale)
+    if i == 0 and line:
+        read.fail(f"{where}line", "the first via point has no previous one to draw a line from")
+    return Via(
+        duration=duration,
+        q=q,
+        position=position,
+        approach=approach,
+        rotation=rotation,
+        stop=stop,
+        line=line,
+        label=label,
     )
 
 

@@ -1,0 +1,130 @@
+"""Running a compiled :class:`~panelbot.core._compiler.Program` on chunks of samples.
+
+:func:`run` fills the input rows of one chunk, replays the program's steps and copies the
+output rows out, so nothing is allocated per chunk and a sample's result does not depend on
+the chunking, bit for bit. :func:`cached` keeps the programs of a model while it lives.
+
+``cos qᵢ`` and ``sin qᵢ`` come from one ``t = tan(qᵢ/2)`` per sample (numpy vectorises ``tan``
+but not ``sin``/``cos``): ``w = 2 / (1 + t²)``, ``cos = w − 1``, ``sin = t·w`` (:func:`angles`).
+Measured against ``np.cos``/``np.sin`` (``tests/core/test_runner.py``: 10⁶ seeded q over
+[−2π, 2π], which holds every joint range of the oracle robots, and q within 10⁻³ rad of
+±π/2 and ±π): the absolute error is at most 3.3e-16 (1.5 ulp of 1) for cos and 2.2e-16 (1 ulp
+of 1) for sin. Relative to the value, sin stays within 3 ulp down to sin = 0, but
+``cos = w − 1`` cancels near cos = 0, where its relative error is about 1.5 ulp of 1 divided by
+``|cos q|``: about 2e4 ulp near ``|cos q|`` = 1e-4. That is harmless here: cos and sin
+only multiply lengths and inertias into sums, whose error is set by the absolute one (an angle
+error of 3e-16 rad).
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections.abc import Callable, Hashable
+
+import numpy as np
+
+from panelbot.core._compiler import Program
+
+#: Programs kept per model (by :func:`cached`); the oldest is dropped beyond this, so a sweep
+#: over, say, gravity vectors recompiles (a few ms) instead of growing without bound.
+MAX_PROGRAMS = 64
+#: The store :func:`cached` reads: id(model) -> (weak reference to the model, {key: program}).
+ProgramStore = dict[int, tuple[weakref.ref, dict[Hashable, Program]]]
+
+
+def angles(q: np.ndarray, inputs: np.ndarray, nv: int) -> None:
+    """Fill input rows [cos q; sin q; q] (3·nv, n) from q [m or rad] (n, nv), by ``tan(q/2)``.
+
+    The cos and sin rows of a prismatic joint are filled too, and simply never read.
+    """
+    cos, sin, q_rows = inputs[:nv], inputs[nv : 2 * nv], inputs[2 * nv : 3 * nv]
+    q_rows[...] = q.T
+    np.multiply(q_rows, 0.5, out=sin)
+    np.tan(sin, out=sin)  # t
+    np.multiply(sin, sin, out=cos)
+    np.add(cos, 1.0, out=cos)
+    np.divide(2.0, cos, out=cos)  # w = 2 / (1 + t²)
+    np.multiply(sin, cos, out=sin)  # sin = t·w
+    np.subtract(cos, 1.0, out=cos)  # cos = w − 1
+
+
+def run(
+    prog: Program,
+    n_total: int,
+    out: np.ndarray,
+    chunk: int,
+    fill: Callable[[np.ndarray, int, int], None],
+) -> np.ndarray:
+    """Run a program on ``n_total`` samples into ``out`` (n_total, n_out), chunk by chunk.
+
+    Args:
+        prog: the program.
+        n_total: number of samples.
+        out: result array, (n_total, n_out); sample-major, written chunk by chunk.
+        chunk: samples per chunk.
+        fill: ``fill(inputs, start, stop)`` writes the input rows (n_inputs, stop − start) of
+            samples ``start:stop``.
+
+    Returns:
+        ``out``.
+    """
+    width = min(chunk, n_total)
+    if width == 0:
+        return out
+    inputs = np.empty((prog.n_inputs, width))
+    rows = np.empty((prog.n_out, width))
+    scratch = np.empty((prog.n_scratch, width))
+    prog.fill_constants(rows)
+    bound, bound_n = [], 0
+    for start in range(0, n_total, width):
+        n = min(width, n_total - start)
+        if n != bound_n:
+            bound, bound_n = prog.bind(scratch[:, :n], rows[:, :n], inputs[:, :n]), n
+        fill(inputs[:, :n], start, start + n)
+        prog.execute(bound)
+        out[start : start + n] = rows[:, :n].T
+    return out
+
+
+def run_on_angles(prog: Program, q: np.ndarray, out: np.ndarray, chunk: int) -> np.ndarray:
+    """:func:`run` for a program whose inputs are exactly :func:`angles` of q.
+
+    Args:
+        prog: the program, with ``3·nv`` inputs.
+        q: joint positions [m or rad], shape (N, nv).
+        out: result array, (N, n_out).
+        chunk: samples per chunk.
+
+    Returns:
+        ``out``.
+    """
+    nv = q.shape[1]
+
+    def fill(inputs: np.ndarray, start: int, stop: int) -> None:
+        angles(q[start:stop], inputs, nv)
+
+    return run(prog, q.shape[0], out, chunk, fill)
+
+
+def cached(
+    store: ProgramStore, model: object, key: Hashable, build: Callable[[], Program]
+) -> Program:
+    """The program ``store[model][key]``, built on first use; dropped when the model dies.
+
+    ``store`` maps ``id(model)`` to (weak reference to the model, {key: program}); at most
+    ``MAX_PROGRAMS`` are kept per model, the oldest dropped first.
+    """
+    mid = id(model)
+    entry = store.get(mid)
+    if entry is None or entry[0]() is not model:  # new, or a dead model's id reused
+
+        def forget(_: weakref.ref) -> None:
+            store.pop(mid, None)
+
+        entry = store[mid] = (weakref.ref(model, forget), {})
+    found = entry[1].get(key)
+    if found is None:
+        if len(entry[1]) >= MAX_PROGRAMS:
+            del entry[1][next(iter(entry[1]))]
+        found = entry[1][key] = build()
+    return found

@@ -1,0 +1,225 @@
+"""The package's architecture holds: layers import downwards only, and no import cycle exists.
+
+The imports are read from the source with :mod:`ast` (nothing is imported), so the test sees
+lazy imports inside functions too. Layers, lowest first:
+
+0. base modules directly in ``panelbot/`` (exceptions, files, physics);
+1. ``panelbot.core``: rotations, the tape compiler, kinematics, dynamics;
+2. ``panelbot.model``: URDF reading, loading, the Robot;
+3. analyses: ``ik``, ``singularity``, ``trajectory``, ``drives``, ``plots``, ``mujoco``;
+4. ``panelbot.cli``: argument parsing and printing.
+
+A module may import its own layer and those below. The analysis packages may import each
+other, but the graph between them has no cycle. ``panelbot/__init__.py`` and ``__main__.py``
+are the package's front door and may reach any layer; importing ``panelbot`` itself counts as
+importing the model layer (it hands out ``Robot`` and ``load_robot``).
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "src" / "panelbot"
+LAYER = {"core": 1, "model": 2, "cli": 4}
+ANALYSES = ("ik", "singularity", "trajectory", "drives", "plots", "mujoco")
+FRONT_DOOR = {"panelbot", "panelbot.__main__"}
+MAX_TOP_LEVEL_MODULES = 6  # besides __init__ and __main__ (issue 10)
+
+
+def module_name(path: Path) -> str:
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+MODULES = {module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def _is_type_checking(node: ast.If) -> bool:
+    test = node.test
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
+
+
+def _targets(node: ast.Import | ast.ImportFrom, importer: str) -> list[str]:
+    """panelbot modules named by one import statement (a name may be a submodule)."""
+    if isinstance(node, ast.Import):
+        return [alias.name for alias in node.names if alias.name.split(".")[0] == "panelbot"]
+    if node.level:  # relative import: from the importer's package, up level - 1 more
+        parts = importer.split(".")
+        if MODULES[importer].name != "__init__.py":
+            parts = parts[:-1]
+        parts = parts[: len(parts) - (node.level - 1)]
+        source = ".".join(parts + ([node.module] if node.module else []))
+    else:
+        source = node.module or ""
+    if source.split(".")[0] != "panelbot":
+        return []
+    found = []
+    for alias in node.names:
+        candidate = f"{source}.{alias.name}"
+        found.append(candidate if candidate in MODULES else source)
+    return found
+
+
+def imports(name: str, *, eager_only: bool) -> set[str]:
+    """Modules imported by ``name``.
+
+    Args:
+        name: a panelbot module.
+        eager_only: only what runs on import: module-level statements (``if TYPE_CHECKING``
+            blocks excluded) and the body of a module-level ``__getattr__``; otherwise every
+            import statement anywhere in the file.
+    """
+    tree = ast.parse(MODULES[name].read_text(encoding="utf-8"))
+    found: set[str] = set()
+
+    def visit(nodes: list[ast.stmt]) -> None:
+        for node in nodes:
+            if isinstance(node, ast.Import | ast.ImportFrom):
+                found.update(_targets(node, name))
+            elif isinstance(node, ast.If) and _is_type_checking(node):
+                continue
+            elif isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                if node.name == "__getattr__":
+                    visit(node.body)
+            elif isinstance(node, ast.ClassDef):
+                continue
+            else:
+                for field in ("body", "orelse", "finalbody", "handlers"):
+                    visit(list(getattr(node, field, [])))
+
+    if eager_only:
+        visit(tree.body)
+    else:
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import | ast.ImportFrom):
+                found.update(_targets(node, name))
+    found.discard(name)
+    return {m for m in found if m in MODULES}
+
+
+def layer(name: str) -> int:
+    parts = name.split(".")
+    if len(parts) == 1:  # the front door: it hands out the Robot and load_robot of the model
+        return LAYER["model"]
+    if len(parts) == 2 and parts[1] not in LAYER and parts[1] not in ANALYSES:
+        return 0
+    return LAYER.get(parts[1], 3)
+
+
+def package_of(name: str) -> str:
+    return ".".join(name.split(".")[:2])
+
+
+def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One cycle of a directed graph as a list of nodes, or None."""
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def dfs(node: str) -> list[str] | None:
+        state[node] = 1
+        stack.append(node)
+        for nxt in sorted(graph.get(node, ())):
+            if state.get(nxt) == 1:
+                return stack[stack.index(nxt) :] + [nxt]
+            if state.get(nxt) is None and (cycle := dfs(nxt)):
+                return cycle
+        state[node] = 2
+        stack.pop()
+        return None
+
+    for node in sorted(graph):
+        if node not in state and (cycle := dfs(node)):
+            return cycle
+    return None
+
+
+def test_no_import_cycle_among_modules():
+    graph = {name: imports(name, eager_only=True) for name in MODULES}
+    assert find_cycle(graph) is None, " -> ".join(find_cycle(graph) or [])
+
+
+def test_layers_import_downwards_only():
+    wrong = []
+    for name in MODULES:
+        if name in FRONT_DOOR:
+            continue
+        for target in imports(name, eager_only=False):
+            if layer(target) > layer(name):
+                wrong.append(f"{name} (layer {layer(name)}) imports {target} ({layer(target)})")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_nothing_outside_cli_imports_cli():
+    offenders = [
+        name
+        for name in MODULES
+        if not name.startswith("panelbot.cli") and name not in FRONT_DOOR
+        for target in imports(name, eager_only=False)
+        if target.startswith("panelbot.cli")
+    ]
+    assert not offenders, offenders
+
+
+def test_analysis_packages_form_no_cycle():
+    graph: dict[str, set[str]] = {f"panelbot.{p}": set() for p in ANALYSES}
+    for name in MODULES:
+        if layer(name) != 3:
+            continue
+        for target in imports(name, eager_only=False):
+            if layer(target) == 3 and package_of(target) != package_of(name):
+                graph[package_of(name)].add(package_of(target))
+    assert find_cycle(graph) is None, " -> ".join(find_cycle(graph) or [])
+
+
+def test_top_level_holds_few_modules_and_subpackages_declare_their_names():
+    top = [p.name for p in PACKAGE.glob("*.py") if p.name not in ("__init__.py", "__main__.py")]
+    assert len(top) <= MAX_TOP_LEVEL_MODULES, top
+    for init in sorted(PACKAGE.glob("*/__init__.py")):
+        tree = ast.parse(init.read_text(encoding="utf-8"))
+        names = [
+            target.id
+            for node in tree.body
+            if isinstance(node, ast.Assign)
+            for target in node.targets
+            if isinstance(target, ast.Name)
+        ]
+        assert "__all__" in names, f"{init.relative_to(PACKAGE)} has no __all__"
+
+
+@pytest.mark.parametrize(
+    ("graph", "cyclic"),
+    [
+        ({"a": {"b"}, "b": {"c"}, "c": set()}, False),
+        ({"a": {"b"}, "b": {"c"}, "c": {"a"}}, True),
+        ({"a": {"a"}}, True),
+    ],
+)
+def test_cycle_finder_finds_cycles(graph, cyclic):
+    assert (find_cycle(graph) is not None) == cyclic
+
+
+def test_import_reader_sees_getattr_and_skips_type_checking(tmp_path, monkeypatch):
+    source = (
+        "from typing import TYPE_CHECKING\n"
+        "from panelbot.exceptions import InputError\n"
+        "if TYPE_CHECKING:\n"
+        "    from panelbot.cli import torques\n"
+        "def __getattr__(name):\n"
+        "    from panelbot.core import dynamics\n"
+        "def later():\n"
+        "    from panelbot.model import robot\n"
+    )
+    fake = tmp_path / "fake.py"
+    fake.write_text(source)
+    monkeypatch.setitem(MODULES, "panelbot.fake", fake)
+    eager = imports("panelbot.fake", eager_only=True)
+    assert eager == {"panelbot.exceptions", "panelbot.core.dynamics"}
+    every = imports("panelbot.fake", eager_only=False)
+    assert {"panelbot.cli.torques", "panelbot.model.robot"} <= every
