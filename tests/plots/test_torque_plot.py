@@ -184,3 +184,19 @@ def test_envelope_keeps_extremes(rng):
     assert reduced.max() == values.max() and reduced.min() == values.min()
     short = envelope(t[:10], values[:10])
     assert short[1] is values[:10] or np.array_equal(short[1], values[:10])
+
+
+def test_time_ticks_only_on_the_bottom_row_with_one_view_and_grid(figure):
+    panels = figure.axes  # row-major: (joint1 link, joint1 motor, joint2 link, ...)
+    bottom = panels[-2:]
+    views = {ax.get_xlim() for ax in panels}
+    assert len(views) == 1  # one time view on every panel, as a shared axis would give
+    ticks = bottom[0].xaxis.get_majorticklocs()
+    assert len(ticks) >= 2
+    np.testing.assert_array_equal(bottom[1].xaxis.get_majorticklocs(), ticks)
+    for ax in panels[:-2]:
+        assert len(ax.xaxis.get_majorticklocs()) == 0  # no Tick artists above the bottom row
+        # the vertical grid is still drawn, at the bottom row's tick times
+        (grid,) = ax.collections
+        xs = sorted({segment[0][0] for segment in grid.get_segments()})
+        np.testing.assert_allclose(xs, ticks)

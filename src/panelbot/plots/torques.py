@@ -28,6 +28,7 @@ from panelbot.files import atomic_path
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
     from matplotlib.axes import Axes
+    from matplotlib.ticker import Locator
 
 FORMATS = (".png", ".svg", ".pdf")
 _ENVELOPE_BINS = 2000
@@ -48,6 +49,8 @@ _XSTEPS = (1, 2, 2.5, 5, 10)  # round seconds
 # the time of the default 6 (measured: 20-60 ms less), for 14 % more bytes
 _PNG_COMPRESSION = 1
 _PLAIN_POWERS = (-2, 3)  # efforts in [1e-2, 1e3) are written plainly, others as k·10^p
+_GRID_ALPHA = 0.3
+_GRID_ZORDER = 1.5  # where matplotlib draws an axis' grid lines: below the data (zorder 2)
 
 
 def envelope(
@@ -129,7 +132,7 @@ def plot_torques(
         wspace=_WSPACE,
         hspace=_HSPACE,
     )
-    axes = figure.subplots(rows, 2, squeeze=False, sharex=True)
+    axes = figure.subplots(rows, 2, squeeze=False)
     # label -> first line drawn with it, for the left and the right column
     legends: tuple[dict[str, Artist], dict[str, Artist]] = ({}, {})
     for i, name in enumerate(joint_names):
@@ -146,16 +149,13 @@ def plot_torques(
             drives.get(name),
         )
         for ax in axes[i]:
-            ax.grid(alpha=0.3)
+            ax.grid(axis="y", alpha=_GRID_ALPHA)
             if ax.get_ylabel():  # an empty panel (no motor) keeps no ticks
                 ax.yaxis.set_major_locator(InViewLocator(_YTICKS))
                 # short tick labels, whatever the scale (a power of ten goes above the
                 # axis): the fixed margins hold them
                 ax.ticklabel_format(axis="y", scilimits=_PLAIN_POWERS)
-    # sharex shares the locator: set once, it serves every panel
-    axes[-1][0].xaxis.set_major_locator(InViewLocator(_XTICKS, steps=_XSTEPS))
-    axes[-1][0].set_xlabel("t [s]")
-    axes[-1][1].set_xlabel("t [s]")
+    _time_axes(axes, InViewLocator(_XTICKS, steps=_XSTEPS))
     for column, heading in enumerate(("link side (joint effort)", "motor side")):
         top = axes[0][column]
         # y given: a fixed place, not one searched among the tick labels' boxes
@@ -182,6 +182,46 @@ def plot_torques(
             figure.savefig(temporary, format="png", pil_kwargs=pil)
         else:
             figure.savefig(temporary, format=suffix[1:])
+
+
+def _time_axes(axes: np.ndarray, locator: Locator) -> None:
+    """Give every panel the bottom-left panel's time view, ticks only on the bottom row.
+
+    Only the bottom row shows time tick labels, so only it gets matplotlib ticks (a Tick is
+    five artists, made and drawn per location and panel); the rows above get the same
+    vertical grid lines as one line collection each, drawn where the grid would be.
+
+    Args:
+        axes: the panels (matplotlib Axes), shape (joints, 2): one row per joint.
+        locator: the time-tick locator of the bottom-left panel [s].
+    """
+    from matplotlib import rcParams
+    from matplotlib.ticker import FixedLocator, NullLocator
+
+    bottom = axes[-1][0]
+    low, high = bottom.get_xlim()  # autoscaled to the time samples, as every panel's
+    bottom.xaxis.set_major_locator(locator)
+    ticks = [float(x) for x in locator()]
+    for row, panels in enumerate(axes):
+        for ax in panels:
+            ax.set_xlim(low, high)
+            if row == len(axes) - 1:
+                ax.xaxis.set_major_locator(FixedLocator(ticks))
+                ax.grid(axis="x", alpha=_GRID_ALPHA)
+                ax.set_xlabel("t [s]")
+                continue
+            ax.xaxis.set_major_locator(NullLocator())
+            ax.vlines(
+                ticks,
+                0.0,
+                1.0,
+                transform=ax.get_xaxis_transform(),
+                colors=rcParams["grid.color"],
+                linestyles=rcParams["grid.linestyle"],
+                linewidths=rcParams["grid.linewidth"],
+                alpha=_GRID_ALPHA,
+                zorder=_GRID_ZORDER,
+            )
 
 
 def _draw_joint(

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from panelbot.exceptions import InputError, ModelError
+from panelbot.model.urdf import joint_end
 
 #: Largest relative error accepted when an URDF number is replaced by an exact one.
 EXACT_TOL = 1e-12
@@ -54,23 +55,14 @@ def chain(urdf_text: str, frame: str = "tool0") -> list[ET.Element]:
         root = ET.fromstring(urdf_text)
     except ET.ParseError as error:
         raise ModelError(f"malformed URDF: {error}") from None
-    by_child = {_link_of(j, "child"): j for j in root.findall("joint")}
+    by_child = {joint_end(j, "child"): j for j in root.findall("joint")}
     if frame not in by_child and frame not in {link.get("name") for link in root.findall("link")}:
         raise ModelError(f"no link named {frame!r} in the URDF")
     joints, link = [], frame
     while link in by_child:
         joints.append(by_child[link])
-        link = _link_of(joints[-1], "parent")
+        link = joint_end(joints[-1], "parent")
     return joints[::-1]
-
-
-def _link_of(joint: ET.Element, tag: str) -> str:
-    """The ``link`` attribute of a joint's ``<parent>`` or ``<child>``, or a ModelError."""
-    element = joint.find(tag)
-    link = None if element is None else element.get("link")
-    if not link:
-        raise ModelError(f"joint {joint.get('name')!r} has no <{tag} link=...>")
-    return link
 
 
 def _rpy(r: Sym, p: Sym, y: Sym) -> Sym:
