@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from _machine import cpu_model  # scripts/ is on sys.path when a script runs
 from panelbot.trajectory._csv_write import write_columns
 
 BASELINE_A = """
@@ -69,14 +70,6 @@ def timed(command: list[str]) -> tuple[float, float]:
     if status != 0:
         raise SystemExit(f"failed: {' '.join(command)}\n{process.stderr.read().decode()}")
     return elapsed, usage.ru_maxrss / 1024.0  # Linux: kB -> MB
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as info:
-            return next(line.split(":", 1)[1].strip() for line in info if "model name" in line)
-    except (OSError, StopIteration):
-        return platform.processor() or platform.machine()
 
 
 def main(argv: list[str] | None = None) -> int:

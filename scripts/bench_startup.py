@@ -38,6 +38,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _machine import cpu_model  # scripts/ is on sys.path when a script runs
+
 ROOT = Path(__file__).resolve().parent.parent
 #: The ``--plot`` yardstick: one axes, three points, saved to PNG (no pyplot, Agg).
 ONE_AXES = """\
@@ -79,14 +81,6 @@ def paired(job: list[str], yardstick: list[str], runs: int, warmup: int, env: di
         a_times.append(wall(job, env))
         b_times.append(wall(yardstick, env))
     return a_times, b_times, [a / b for a, b in zip(a_times, b_times, strict=True)]
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as info:
-            return next(line.split(":", 1)[1].strip() for line in info if "model name" in line)
-    except (OSError, StopIteration):
-        return platform.processor() or platform.machine()
 
 
 def main() -> None:

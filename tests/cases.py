@@ -62,3 +62,16 @@ motor = "big"
 ratio = {ratio}
 efficiency = 0.9
 """
+
+
+#: A two-via joint-space task of the bundled arm [m, rad]; format it with the second via's
+#: duration [s].
+TWO_VIA_TASK = """
+[task]
+dt = 0.05
+[[via]]
+q = [0.2, 0.5, 1.2, -1.7, -1.5, 0.0]
+[[via]]
+q = [0.3, 0.9, 0.9, -1.2, -1.4, 0.4]
+duration = {duration}
+"""

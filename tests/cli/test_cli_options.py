@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from cases import TWO_VIA_TASK
 from panelbot.cli import export, singularities, summary, torques, trajectory
 from panelbot.cli._common import model_inputs
 from panelbot.model.inertia import inertia_problems
@@ -29,15 +30,6 @@ MODULES = {
     "singularities": singularities,
     "export": export,
 }
-TASK = """
-[task]
-dt = 0.05
-[[via]]
-q = [0.2, 0.5, 1.2, -1.7, -1.5, 0.0]
-[[via]]
-q = [0.3, 0.9, 0.9, -1.2, -1.4, 0.4]
-duration = 5.0
-"""
 POSE = [0.2, 0.3, 1.0, 0.2, 0.5, 0.1]  # inside every limit of the bundled arm [m, rad]
 NEGATIVE_MASS = "link2: mass -3 kg is not positive"
 
@@ -46,7 +38,7 @@ NEGATIVE_MASS = "link2: mass -3 kg is not positive"
 def files(tmp_path):
     """Inputs of every command in ``tmp_path``: a task file and a resting trajectory CSV."""
     task = tmp_path / "task.toml"
-    task.write_text(TASK)
+    task.write_text(TWO_VIA_TASK.format(duration=5.0))
     names = [f"{p}{i}" for p in ("q", "qd", "qdd") for i in range(1, 7)]
     rows = [[0.1 * k, *POSE, *[0.0] * 12] for k in range(5)]
     traj = tmp_path / "traj.csv"

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import panelbot
+from cases import TWO_VIA_TASK
 from panelbot.cli.trajectory import build_parser, main, plan
 from panelbot.trajectory.csv_io import read_trajectory
 from panelbot.trajectory.task_file import load_task
@@ -11,15 +12,6 @@ from round_off import perturb_kinematics
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 CSV_TOL = 1e-9  # the CSV keeps 12 significant digits
-TASK = """
-[task]
-dt = 0.05
-[[via]]
-q = [0.2, 0.5, 1.2, -1.7, -1.5, 0.0]
-[[via]]
-q = [0.3, 0.9, 0.9, -1.2, -1.4, 0.4]
-duration = {duration}
-"""
 
 
 def test_parser_has_documented_options():
@@ -40,7 +32,7 @@ def test_committed_wiring_csv_is_regenerated(tmp_path, capsys):
 
 def test_writes_csv_and_picture(tmp_path):
     task = tmp_path / "t.toml"
-    task.write_text(TASK.format(duration=5.0))
+    task.write_text(TWO_VIA_TASK.format(duration=5.0))
     out, picture = tmp_path / "t.csv", tmp_path / "arm.png"
     assert main([str(task), "-o", str(out), "--picture", str(picture)]) == 0
     trajectory = read_trajectory(out, 6)
@@ -50,7 +42,7 @@ def test_writes_csv_and_picture(tmp_path):
 
 def test_velocity_limits_reported_then_scaled(tmp_path, capsys):
     task = tmp_path / "fast.toml"
-    task.write_text(TASK.format(duration=0.5))  # the lift needs 0.1 m in 0.5 s > 0.05 m/s
+    task.write_text(TWO_VIA_TASK.format(duration=0.5))  # the lift needs 0.1 m in 0.5 s > 0.05 m/s
     out = tmp_path / "fast.csv"
     assert main([str(task), "-o", str(out)]) == 1
     assert "joint1 peaks at" in capsys.readouterr().err
@@ -63,9 +55,9 @@ def test_velocity_limits_reported_then_scaled(tmp_path, capsys):
     ("text", "words"),
     [
         ("[task\n", "invalid TOML"),
-        (TASK.format(duration="-1"), "via[1].duration"),
+        (TWO_VIA_TASK.format(duration="-1"), "via[1].duration"),
         (
-            TASK.format(duration=1).replace(
+            TWO_VIA_TASK.format(duration=1).replace(
                 "q = [0.3, 0.9, 0.9, -1.2, -1.4, 0.4]",
                 "position = [3, 0, 0.3]\napproach = [0, 0, -1]",
             ),
@@ -85,7 +77,7 @@ def test_bad_task_one_line_exit_2_nothing_written(tmp_path, capsys, text, words)
 
 def test_missing_output_folder(tmp_path, capsys):
     task = tmp_path / "t.toml"
-    task.write_text(TASK.format(duration=5.0))
+    task.write_text(TWO_VIA_TASK.format(duration=5.0))
     assert main([str(task), "-o", str(tmp_path / "no" / "t.csv")]) == 2
     assert "does not exist" in capsys.readouterr().err
 
