@@ -15,3 +15,11 @@ class ModelError(PanelbotError):
 
 class InputError(PanelbotError):
     """A user-supplied file or argument is malformed (exit status 2 in the CLIs)."""
+
+
+def one_line(error: BaseException) -> str:
+    """An exception's message with its white space folded to one line (its type if empty).
+
+    For wrapping the errors of other libraries (xacro, parsers) into one-line messages.
+    """
+    return " ".join(str(error).split()) or type(error).__name__

@@ -244,3 +244,24 @@ def test_singularities_help_states_the_limits():
     assert (
         f"{singularities.MAX_GRID_POINTS:,}" in text and f"{singularities.MAX_SAMPLES:,}" in text
     )
+
+
+@pytest.mark.parametrize("command", ["torques", "trajectory", "singularities"])
+def test_a_command_reads_and_parses_its_model_once(command, files, tmp_path, capsys, monkeypatch):
+    import xml.etree.ElementTree as ET
+
+    model = tmp_path / "arm.urdf"
+    model.write_text(bundled_urdf_path().read_text(encoding="utf-8"))
+    argv = [*base_argv(command, files, tmp_path), "--model", model]
+    parses = []
+    real = ET.fromstring
+
+    def counting(text, *args, **kwargs):
+        if "<robot" in (text if isinstance(text, str) else text.decode()):
+            parses.append(len(text))
+        return real(text, *args, **kwargs)
+
+    monkeypatch.setattr(ET, "fromstring", counting)
+    status, _, err = run(command, argv, capsys)
+    assert status == 0, err
+    assert len(parses) == 1  # the consistency check and the builder share one parse

@@ -253,3 +253,22 @@ def test_a_malformed_number_through_the_loader_names_file_and_link(tmp_path):
     assert one_line(error).endswith(
         "pendulum.urdf: link 'arm': <mass value> 'two' is not a number"
     )
+
+
+def test_an_inconsistent_model_warns_or_is_refused_before_it_is_built(monkeypatch):
+    from panelbot import load_robot
+    from panelbot.model import robot as robot_module
+    from panelbot.model.loading import InconsistentModelError, ModelWarning
+
+    with pytest.warns(ModelWarning, match="link2"):
+        robot = load_robot(link2_mass=-3)
+    assert robot.model.mass.min() < 0  # "warn" builds the model as written
+
+    def no_build(*args, **kwargs):
+        raise AssertionError("a refused model must not be built")
+
+    monkeypatch.setattr(robot_module, "parse_urdf", no_build)
+    with pytest.raises(InconsistentModelError, match=r"inconsistent model: link2: mass -3"):
+        load_robot(link2_mass=-3, inconsistent="error")
+    with pytest.raises(ModelError, match="inconsistent must be one of"):
+        load_robot(inconsistent="ignore")

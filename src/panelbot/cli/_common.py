@@ -12,10 +12,11 @@ same options (:func:`add_model_arguments`) and loads it through :func:`load_mode
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -28,6 +29,7 @@ if TYPE_CHECKING:
 EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
 EXIT_USAGE = 2
+_ALLOW_HINT = "give --allow-inconsistent to use it anyway"
 #: Formats of every figure a command writes (matplotlib's Agg raster and vector writers).
 PLOT_FORMATS = (".png", ".svg", ".pdf")
 
@@ -174,6 +176,35 @@ def _check_payload(payload: float, xacro_args: dict[str, object]) -> None:
         raise InputError("give the payload once: --payload or --arg payload=..., not both")
 
 
+def load_model(prog: str, args: argparse.Namespace, *, payload: float | None = None) -> Robot:
+    """Load the robot of the model options, refusing an inconsistent one (see :func:`model_text`).
+
+    Args:
+        prog: program name for the warning lines.
+        args: parsed options of :func:`add_model_arguments`.
+        payload: ``--payload``, a point mass at ``tool0`` [kg], added by
+            :func:`panelbot.model.loading.load_robot` (the xacro's ``payload`` argument when
+            the model declares one, else a link at tool0); None (not given) or 0 for none.
+
+    Returns:
+        The :class:`~panelbot.model.robot.Robot`. The loader's warnings are printed as one
+        line each.
+
+    Raises:
+        PanelbotError: bad options, an unreadable model, or an inconsistent one without
+            ``--allow-inconsistent``.
+    """
+    from panelbot.model.loading import load_robot
+
+    xacro_args = xacro_arguments(args)
+    options: dict[str, Any] = dict(xacro_args)  # xacro arguments are any objects
+    if payload is not None:
+        _check_payload(payload, xacro_args)
+        options["payload"] = payload
+    with _consistency(prog, args):
+        return load_robot(args.model, inconsistent=_policy(args), **options)
+
+
 def model_text(prog: str, args: argparse.Namespace, xacro_args: dict[str, object]) -> str:
     """The model's URDF text, checked for consistent inertias.
 
@@ -191,63 +222,30 @@ def model_text(prog: str, args: argparse.Namespace, xacro_args: dict[str, object
     Raises:
         ModelError: the model cannot be read, or is inconsistent without the option.
     """
-    return _checked_text(prog, args, xacro_args)[0]
-
-
-def load_model(prog: str, args: argparse.Namespace, *, payload: float | None = None) -> Robot:
-    """Load the robot of the model options, after the consistency check of :func:`model_text`.
-
-    Args:
-        prog: program name for the warning lines.
-        args: parsed options of :func:`add_model_arguments`.
-        payload: ``--payload``, a point mass at ``tool0`` [kg], added by
-            :func:`panelbot.model.loading.load_robot` (the xacro's ``payload`` argument when
-            the model declares one, else a link at tool0); None (not given) or 0 for none.
-
-    Returns:
-        The :class:`~panelbot.model.robot.Robot`. The loader's warnings are printed as one
-        line each (those of the consistency check once).
-
-    Raises:
-        PanelbotError: bad options, an unreadable model, or an inconsistent one without
-            ``--allow-inconsistent``.
-    """
-    from panelbot.model.loading import load_robot
-
-    xacro_args = xacro_arguments(args)
-    options: dict[str, Any] = dict(xacro_args)  # xacro arguments are any objects
-    if payload is not None:
-        _check_payload(payload, xacro_args)
-        options["payload"] = payload
-    # Checked without the payload: a point mass passes the check, and the loader decides
-    # how to add it. The check comes first so that a refused model is never built.
-    reported = _checked_text(prog, args, xacro_args)[1]
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        robot = load_robot(args.model, **options)
-    for warning in caught:
-        if str(warning.message) not in reported:
-            warn(prog, str(warning.message))
-    return robot
-
-
-def _checked_text(
-    prog: str, args: argparse.Namespace, xacro_args: dict[str, object]
-) -> tuple[str, set[str]]:
-    """The URDF text and the warning lines printed about it (see :func:`model_text`)."""
-    from panelbot.model.inertia import inertia_problems
-    from panelbot.model.loading import description_path, urdf_text_for
+    from panelbot.model.loading import check_consistency, description_path, urdf_text_for
 
     text = urdf_text_for(args.model, **xacro_args)
-    source = description_path(args.model)
-    problems = inertia_problems(text)
-    if problems and not args.allow_inconsistent:
-        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
-        raise ModelError(
-            f"{source}: inconsistent model: {problems[0]}{more}; "
-            "give --allow-inconsistent to use it anyway"
-        )
-    messages = {f"{source}: {problem}" for problem in problems}
-    for problem in problems:
-        warn(prog, f"{source}: {problem}")
-    return text, messages
+    source = str(description_path(args.model))
+    with _consistency(prog, args):
+        check_consistency(text, source, inconsistent=_policy(args))
+    return text
+
+
+def _policy(args: argparse.Namespace) -> str:
+    """The loader's ``inconsistent`` policy of the ``--allow-inconsistent`` option."""
+    return "warn" if args.allow_inconsistent else "error"
+
+
+@contextlib.contextmanager
+def _consistency(prog: str, args: argparse.Namespace) -> Iterator[None]:
+    """Print the loader's warnings as one line each; add the option's hint to a refusal."""
+    from panelbot.model.loading import InconsistentModelError
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            yield
+        except InconsistentModelError as error:
+            raise ModelError(f"{error}; {_ALLOW_HINT}") from None
+    for warning in caught:
+        warn(prog, str(warning.message))

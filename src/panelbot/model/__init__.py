@@ -6,6 +6,7 @@ loads description files, ``payload`` hangs a point mass from ``tool0``, ``robot`
 :class:`Robot` API and ``summary`` describes a model for a person.
 """
 
+from panelbot.model._xacro import declared_xacro_args, render_xacro
 from panelbot.model.build import MIMIC_POLICIES, parse_urdf
 from panelbot.model.inertia import (
     InertiaCheck,
@@ -14,12 +15,13 @@ from panelbot.model.inertia import (
     inertia_problems,
 )
 from panelbot.model.loading import (
+    INCONSISTENT_POLICIES,
+    InconsistentModelError,
     ModelWarning,
     bundled_urdf_path,
     bundled_xacro_path,
-    declared_xacro_args,
+    check_consistency,
     load_robot,
-    render_xacro,
     urdf_text_for,
 )
 from panelbot.model.payload import add_point_mass
@@ -27,21 +29,24 @@ from panelbot.model.robot import ArmatureLike, Robot
 from panelbot.model.summary import model_summary
 
 __all__ = [
+    "INCONSISTENT_POLICIES",
     "MIMIC_POLICIES",
-    "ArmatureLike",
-    "InertiaCheck",
-    "ModelWarning",
-    "Robot",
     "add_point_mass",
+    "ArmatureLike",
     "bundled_urdf_path",
     "bundled_xacro_path",
+    "check_consistency",
     "check_inertia",
     "check_urdf_inertias",
     "declared_xacro_args",
+    "InconsistentModelError",
     "inertia_problems",
+    "InertiaCheck",
     "load_robot",
     "model_summary",
+    "ModelWarning",
     "parse_urdf",
     "render_xacro",
+    "Robot",
     "urdf_text_for",
 ]
