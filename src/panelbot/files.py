@@ -18,6 +18,9 @@ from typing import IO
 
 from panelbot.exceptions import InputError, PanelbotError
 
+#: Figure files panelbot writes (matplotlib's Agg, SVG and PDF writers), chosen by suffix.
+FIGURE_FORMATS = (".png", ".svg", ".pdf")
+
 
 def read_text_file(path: str | os.PathLike[str], error: type[PanelbotError] = InputError) -> str:
     """Read a user-supplied text file, turning every failure into one line naming it.

@@ -4,9 +4,9 @@ import os
 
 import pytest
 
-from panelbot.cli._common import PLOT_FORMATS, check_outputs, parse_xacro_args, run_cli
+from panelbot.cli._common import check_outputs, parse_xacro_args, run_cli
 from panelbot.exceptions import InputError, PanelbotError
-from panelbot.files import atomic_output, atomic_path, check_output_path
+from panelbot.files import FIGURE_FORMATS, atomic_output, atomic_path, check_output_path
 
 
 def test_panelbot_error_becomes_one_line_and_exit_2(capsys):
@@ -94,16 +94,10 @@ def test_check_output_path_accepts_any_case_of_a_format_and_a_bare_name(tmp_path
 
 
 def test_check_outputs_skips_absent_ones_and_refuses_one_file_twice(tmp_path):
-    check_outputs([("--out", None, None), ("--plot", str(tmp_path / "a.png"), PLOT_FORMATS)], {})
+    check_outputs([("--out", None, None), ("--plot", str(tmp_path / "a.png"), FIGURE_FORMATS)], {})
     twice = [("--json", str(tmp_path / "a.png"), None), ("--plot", str(tmp_path / "a.png"), None)]
     with pytest.raises(InputError, match="--plot .*a.png: is also the --json output"):
         check_outputs(twice, {})
-
-
-def test_plot_formats_are_those_of_the_torque_plot_writer():
-    from panelbot.plots.torques import FORMATS
-
-    assert PLOT_FORMATS == FORMATS
 
 
 def test_the_package_exports_every_command_main_lazily():

@@ -158,6 +158,15 @@ def test_rpy_quaternion_matches_pinocchio(rng):
         assert np.array_equal(rpy_quaternion(angles), quat[k])
 
 
+def test_rpy_quaternion_is_mujoco_s_w_x_y_z_convention(rng):
+    mujoco = pytest.importorskip("mujoco")  # MuJoCo's (w, x, y, z) convention is the oracle
+    for rpy in rng.uniform(-np.pi, np.pi, (50, 3)):
+        matrix = np.empty(9)
+        mujoco.mju_quat2Mat(matrix, rpy_quaternion(rpy))
+        expected = pin.rpy.rpyToMatrix(*rpy)
+        assert np.abs(matrix.reshape(3, 3) - expected).max() <= ROTATION_TOL
+
+
 def test_rotation_z_to_takes_z_onto_the_axis(rng):
     axes = np.concatenate(
         [

@@ -14,10 +14,10 @@ from panelbot.drives.torque_job import (
     inverse_dynamics,
     joint_rates,
     link_efforts,
-    load_model,
     singular_samples,
 )
 from panelbot.exceptions import InputError
+from panelbot.model.loading import load_robot
 from panelbot.trajectory.csv_io import Trajectory
 from panelbot.trajectory.derivatives import STENCIL, quintic
 
@@ -58,7 +58,7 @@ def pin_rnea(urdf_text, q, qd, qdd, armature=None):
 
 
 def test_payload_is_a_point_mass_at_tool0(model):
-    bare, loaded = load_model(str(model), 0.0), load_model(str(model), 0.5)
+    bare, loaded = load_robot(model, payload=0.0), load_robot(model, payload=0.5)
     q = np.array([[0.2, 0.3]])
     lift = loaded.gravity_torques(q)[0, 0] - bare.gravity_torques(q)[0, 0]
     assert lift == pytest.approx(0.5 * G, rel=1e-12)  # joint 1 lifts the payload vertically
@@ -68,11 +68,11 @@ def test_payload_needs_a_tool0_link(tmp_path):
     path = tmp_path / "no_tool.urdf"
     path.write_text(ARM.replace('"tool0"', '"flange"'))
     with pytest.raises(InputError, match="link named tool0"):
-        load_model(str(path), 0.5)
+        load_robot(path, payload=0.5)
 
 
 def test_attach_drives_sets_reflected_armature(model, motors):
-    robot = load_model(str(model), 0.0)
+    robot = load_robot(model, payload=0.0)
     chosen = attach_drives(robot, motors, explicit=True, source="motors.toml")
     assert set(chosen) == {"joint1", "joint2"}
     np.testing.assert_allclose(robot.armature, [d.armature for d in chosen.values()])
@@ -81,7 +81,7 @@ def test_attach_drives_sets_reflected_armature(model, motors):
 
 
 def test_attach_drives_skips_or_rejects_a_misfit(model, motors):
-    robot = load_model(str(model), 0.0)
+    robot = load_robot(model, payload=0.0)
     swapped = {"joint1": motors["joint2"], "joint2": motors["joint2"]}  # gear on the lift
     assert set(attach_drives(robot, swapped, explicit=False, source="motors")) == {"joint2"}
     assert robot.armature[0] == 0.0
@@ -103,7 +103,7 @@ def test_joint_rates_from_file_or_derived():
 
 @pytest.mark.parametrize("backend", ["numpy", "pinocchio"])
 def test_inverse_dynamics_includes_armature_and_link_efforts_do_not(model, motors, backend):
-    robot = load_model(str(model), 0.0)
+    robot = load_robot(model, payload=0.0)
     attach_drives(robot, motors, explicit=True, source="motors.toml")
     _, q, qd, qdd = motion()
     full = inverse_dynamics(robot, q, qd, qdd, GRAVITY, backend)
@@ -115,7 +115,7 @@ def test_inverse_dynamics_includes_armature_and_link_efforts_do_not(model, motor
 
 
 def test_check_joints_adds_the_rotor_on_the_motor_side(model, motors):
-    robot = load_model(str(model), 0.0)
+    robot = load_robot(model, payload=0.0)
     drives = attach_drives(robot, motors, explicit=True, source="motors.toml")
     _, q, qd, qdd = motion()
     tau = link_efforts(robot, q, qd, qdd, GRAVITY, "numpy")
@@ -175,7 +175,7 @@ def test_bundled_arm_reads_the_committed_urdf_without_xacro(tmp_path, monkeypatc
         raise AssertionError("xacro ran")
 
     monkeypatch.setattr(loading, "render_xacro", no_xacro)
-    robot = load_model(None, 0.0)
+    robot = load_robot(None, payload=0.0)
     assert "committed copy" in robot.urdf_text and robot.source == str(xacro)
     same_model(robot, reference)
 
@@ -186,15 +186,15 @@ def test_bundled_arm_runs_xacro_when_the_urdf_is_stale_or_arguments_differ(tmp_p
     xacro = copy_bundled(tmp_path, urdf_newer=False)
     monkeypatch.setattr(loading, "bundled_xacro_path", lambda: xacro)
     assert "committed copy" not in loading.urdf_text_for()
-    stale = load_model(None, 0.0)
+    stale = load_robot(None, payload=0.0)
     os.utime(xacro.parent / loading.BUNDLED_URDF_NAME)  # now newer than the xacro
-    same_model(load_model(None, 0.0), stale)
+    same_model(load_robot(None, payload=0.0), stale)
     assert "committed copy" not in loading.urdf_text_for(payload=0.0)  # an argument: xacro
-    assert "payload=0.5" in load_model(None, 0.5).urdf_text
+    assert "payload=0.5" in load_robot(None, payload=0.5).urdf_text
 
 
 def test_link_efforts_are_contiguous_per_joint(model):
-    robot = load_model(str(model), 0.0)
+    robot = load_robot(model, payload=0.0)
     _, q, qd, qdd = motion()
     tau = link_efforts(robot, q, qd, qdd, GRAVITY, "numpy")
     assert tau.shape == q.shape and tau[:, 1].flags.c_contiguous

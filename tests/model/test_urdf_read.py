@@ -6,10 +6,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from panelbot.core.rotations import rpy_quaternion
 from panelbot.exceptions import ModelError
 from panelbot.model.urdf import (
-    MOVING_JOINT_TYPES,
     floats,
     kinematic_tree,
     link_mass,
@@ -35,15 +33,6 @@ def transmission(body, kind="SimpleTransmission"):
     return f"<transmission name='t'><type>{kind}</type>{body}</transmission>"
 
 
-def test_rpy_quaternion_matches_pinocchio(rng):
-    mujoco = pytest.importorskip("mujoco")  # MuJoCo's (w, x, y, z) convention is the oracle
-    for rpy in rng.uniform(-np.pi, np.pi, (50, 3)):
-        matrix = np.empty(9)
-        mujoco.mju_quat2Mat(matrix, rpy_quaternion(rpy))
-        expected = pin.rpy.rpyToMatrix(*rpy)
-        assert np.abs(matrix.reshape(3, 3) - expected).max() <= ROTATION_TOL
-
-
 def test_origin_pose_is_urdf_fixed_axis_rpy_like_pinocchio(rng):
     for xyz, rpy in rng.uniform(-np.pi, np.pi, (50, 2, 3)):
         text = f'<origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>'
@@ -62,12 +51,6 @@ def test_origin_defaults_to_zero_and_counts_numbers():
     assert floats(None, 2, default=1.0).tolist() == [1.0, 1.0]
     with pytest.raises(ModelError, match="expected 3 numbers"):
         floats("1 2", 3)
-
-
-def test_moving_joint_types_are_the_dynamics_model_s():
-    from panelbot.core.multibody import MOVING_TYPES
-
-    assert MOVING_JOINT_TYPES == MOVING_TYPES
 
 
 def test_kinematic_tree():

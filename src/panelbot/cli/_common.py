@@ -31,7 +31,6 @@ EXIT_CHECK_FAILED = 1
 EXIT_USAGE = 2
 _ALLOW_HINT = "give --allow-inconsistent to use it anyway"
 #: Formats of every figure a command writes (matplotlib's Agg raster and vector writers).
-PLOT_FORMATS = (".png", ".svg", ".pdf")
 
 #: One output of a command: (option, file or None when not asked for, accepted suffixes or
 #: None for any name).

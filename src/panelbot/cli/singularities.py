@@ -18,7 +18,6 @@ import numpy as np
 
 from panelbot.cli._common import (
     EXIT_OK,
-    PLOT_FORMATS,
     add_model_arguments,
     check_outputs,
     load_model,
@@ -26,7 +25,7 @@ from panelbot.cli._common import (
     run_cli,
 )
 from panelbot.exceptions import InputError
-from panelbot.files import atomic_output, atomic_path
+from panelbot.files import FIGURE_FORMATS, atomic_output, atomic_path
 
 if TYPE_CHECKING:
     from panelbot.model.robot import Robot
@@ -86,7 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--plot",
         metavar="FILE",
-        help="write manipulability heatmaps; format from extension: " + ", ".join(PLOT_FORMATS),
+        help="write manipulability heatmaps; format from extension: " + ", ".join(FIGURE_FORMATS),
     )
     return parser
 
@@ -214,7 +213,7 @@ def _plot(robot: Robot, sweep: Sweep, path: str) -> None:
 
 def _check_options(args: argparse.Namespace) -> None:
     """Every option that needs no model, before any work."""
-    outputs = [("--json", args.json, None), ("--plot", args.plot, PLOT_FORMATS)]
+    outputs = [("--json", args.json, None), ("--plot", args.plot, FIGURE_FORMATS)]
     check_outputs(outputs, model_inputs(args))
     grid_points(args.grid)
     if not 1 <= args.samples <= MAX_SAMPLES:

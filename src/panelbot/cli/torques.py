@@ -21,7 +21,6 @@ import numpy as np
 from panelbot.cli._common import (
     EXIT_CHECK_FAILED,
     EXIT_OK,
-    PLOT_FORMATS,
     add_model_arguments,
     check_outputs,
     load_model,
@@ -41,7 +40,7 @@ from panelbot.drives.torque_job import (
     singular_samples,
 )
 from panelbot.exceptions import InputError
-from panelbot.files import atomic_output
+from panelbot.files import FIGURE_FORMATS, atomic_output
 from panelbot.physics import DEFAULT_GRAVITY
 from panelbot.plots.torques import plot_torques
 from panelbot.trajectory.csv_io import Trajectory, read_trajectory, write_columns
@@ -88,7 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--out", metavar="FILE", help="CSV t,tau1..tauN ('-' for stdout)")
     parser.add_argument(
-        "--plot", metavar="FILE", help="plot, format from extension: " + ", ".join(PLOT_FORMATS)
+        "--plot", metavar="FILE", help="plot, format from extension: " + ", ".join(FIGURE_FORMATS)
     )
     parser.add_argument(
         "--motors", metavar="FILE", help="motors TOML (default: the bundled NEMA-23/34/17 set)"
@@ -135,7 +134,7 @@ def _check_outputs(args: argparse.Namespace) -> None:
     inputs = {"trajectory": args.trajectory, "motors file": args.motors, **model_inputs(args)}
     outputs = [
         ("--out", None if args.out == "-" else args.out, None),
-        ("--plot", args.plot, PLOT_FORMATS),
+        ("--plot", args.plot, FIGURE_FORMATS),
     ]
     check_outputs(outputs, inputs)
 

@@ -17,7 +17,6 @@ import numpy as np
 from panelbot.cli._common import (
     EXIT_CHECK_FAILED,
     EXIT_OK,
-    PLOT_FORMATS,
     Output,
     add_model_arguments,
     check_outputs,
@@ -27,7 +26,7 @@ from panelbot.cli._common import (
     run_cli,
 )
 from panelbot.exceptions import InputError
-from panelbot.files import atomic_output, atomic_path
+from panelbot.files import FIGURE_FORMATS, atomic_output, atomic_path
 from panelbot.ik import solver as ik
 
 if TYPE_CHECKING:
@@ -56,7 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--picture",
         metavar="FILE",
-        help="also draw the arm along the path; format from extension: " + ", ".join(PLOT_FORMATS),
+        help="also draw the arm along the path; format from extension: "
+        + ", ".join(FIGURE_FORMATS),
     )
     add_model_arguments(parser, example="link2_mass=4.5")
     return parser
@@ -81,7 +81,7 @@ def _run(args: argparse.Namespace) -> int:
 
     outputs: list[Output] = [
         ("-o", args.output, None),
-        ("--picture", args.picture, PLOT_FORMATS),
+        ("--picture", args.picture, FIGURE_FORMATS),
     ]
     check_outputs(outputs, {"task file": args.task, **model_inputs(args)})
     robot = load_model(PROG, args)

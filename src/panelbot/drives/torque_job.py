@@ -2,9 +2,9 @@
 
 The CLI (:mod:`panelbot.cli.torques`) parses and prints; the work is here:
 
-* :func:`load_model` loads the robot with a point-mass payload at ``tool0``;
-  :func:`attach_drives` keeps the motors that fit its joints and sets ``robot.armature``
-  from their reflected rotor inertia;
+* :func:`attach_drives` keeps the motors that fit the robot's joints (loaded, with any
+  payload, by :func:`panelbot.model.loading.load_robot`) and sets ``robot.armature`` from
+  their reflected rotor inertia;
 * :func:`joint_rates` takes q̇, q̈ from the trajectory file or derives them from positions;
 * :func:`inverse_dynamics` runs the numpy (panelbot's RNEA) or the Pinocchio backend with
   the armature; :func:`link_efforts` removes the rotor's share (the link-side effort) and
@@ -31,25 +31,6 @@ if TYPE_CHECKING:
 #: σmin of the tool0 world Jacobian (6 x nv; linear rows in m/rad) that counts as singular.
 DEFAULT_SINGULAR_TOL = 1e-3
 _CHUNK = 65536  # samples per inverse-dynamics call: bounded memory, cache-friendly
-
-
-def load_model(path: str | None, payload: float) -> Robot:
-    """Load the robot, with a point-mass payload [kg] at ``tool0``.
-
-    Args:
-        path: URDF or xacro file, or None for the bundled arm.
-        payload: the point mass [kg], >= 0; see :func:`panelbot.model.loading.load_robot`
-            (a xacro's ``payload`` argument when it declares one, else a link added at tool0).
-
-    Returns:
-        The :class:`~panelbot.model.robot.Robot`.
-
-    Raises:
-        InputError: a payload on a model without a ``tool0`` link.
-    """
-    from panelbot.model.loading import load_robot
-
-    return load_robot(path, payload=payload)
 
 
 def attach_drives(

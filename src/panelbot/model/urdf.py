@@ -20,11 +20,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from panelbot.core.multibody import MOVING_TYPES
-from panelbot.core.rotations import rpy_matrix, rpy_quaternion
+from panelbot.core.rotations import rpy_matrix
 from panelbot.exceptions import ModelError
 
 __all__ = [
-    "MOVING_JOINT_TYPES",
     "SIMPLE_TRANSMISSIONS",
     "element_name",
     "floats",
@@ -37,15 +36,12 @@ __all__ = [
     "origin_pose",
     "parse_urdf",
     "read_origin",
-    "rpy_quaternion",
     "transmission_reductions",
     "vector",
 ]
 
 #: Transmission types whose reduction maps to a MuJoCo ``gear``.
 SIMPLE_TRANSMISSIONS = ("SimpleTransmission", "transmission_interface/SimpleTransmission")
-#: URDF joint types that move (one degree of freedom each); ``fixed`` joints join links.
-MOVING_JOINT_TYPES = MOVING_TYPES
 #: The URDF default joint axis, when ``<axis>`` or its ``xyz`` is absent.
 DEFAULT_AXIS = "1 0 0"
 
@@ -257,7 +253,7 @@ def kinematic_tree(
 
     Raises:
         ModelError: a joint connects unknown links or has a type other than ``fixed`` and
-            :data:`MOVING_JOINT_TYPES`, or the tree has no single root link.
+            :data:`~panelbot.core.multibody.MOVING_TYPES`, or the tree has no single root link.
     """
     links = {link.get("name", ""): link for link in root.findall("link")}
     children: dict[str, list[ET.Element]] = {name: [] for name in links}
@@ -267,7 +263,7 @@ def kinematic_tree(
         if parent not in links or child not in links:
             raise ModelError(f"joint {joint.get('name')!r} connects unknown links")
         kind = joint.get("type")
-        if kind != "fixed" and kind not in MOVING_JOINT_TYPES:
+        if kind != "fixed" and kind not in MOVING_TYPES:
             raise ModelError(f"joint {joint.get('name')!r}: type {kind!r} cannot be exported")
         children[parent].append(joint)
         child_links.add(child)

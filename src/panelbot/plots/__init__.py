@@ -19,11 +19,10 @@ from panelbot.plots.arm import (
     set_cube_limits,
 )
 from panelbot.plots.path import CHAIN, draw_path
-from panelbot.plots.torques import FORMATS, envelope, plot_torques
+from panelbot.plots.torques import envelope, plot_torques
 
 __all__ = [
     "CHAIN",
-    "FORMATS",
     "arm_points",
     "draw_arm",
     "draw_path",

@@ -23,14 +23,13 @@ import numpy as np
 from panelbot.drives.motor_check import available_effort, motor_speed, motor_torque
 from panelbot.drives.motors import Drive
 from panelbot.exceptions import InputError
-from panelbot.files import atomic_path
+from panelbot.files import FIGURE_FORMATS, atomic_path
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
     from matplotlib.axes import Axes
     from matplotlib.ticker import Locator
 
-FORMATS = (".png", ".svg", ".pdf")
 _ENVELOPE_BINS = 2000
 # Fixed page geometry [in]: the figure width, each joint row's height, the margins that
 # hold the y labels (left, and between the columns), the x label (bottom) and the title,
@@ -109,8 +108,8 @@ def plot_torques(
         InputError: unsupported extension.
     """
     path = Path(path)
-    if path.suffix.lower() not in FORMATS:
-        raise InputError(f"{path}: plot format must be one of {', '.join(FORMATS)}")
+    if path.suffix.lower() not in FIGURE_FORMATS:
+        raise InputError(f"{path}: plot format must be one of {', '.join(FIGURE_FORMATS)}")
     import matplotlib
 
     matplotlib.use("Agg")
