@@ -223,3 +223,12 @@ def test_import_reader_sees_getattr_and_skips_type_checking(tmp_path, monkeypatc
     assert eager == {"panelbot.exceptions", "panelbot.core.dynamics"}
     every = imports("panelbot.fake", eager_only=False)
     assert {"panelbot.cli.torques", "panelbot.model.robot"} <= every
+
+
+def test_every_name_a_subpackage_lists_is_there():
+    import importlib
+
+    for init in sorted(PACKAGE.glob("*/__init__.py")):
+        package = importlib.import_module(module_name(init))
+        missing = [name for name in package.__all__ if not hasattr(package, name)]
+        assert not missing, f"{package.__name__}: {missing}"

@@ -30,7 +30,6 @@ EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
 EXIT_USAGE = 2
 _ALLOW_HINT = "give --allow-inconsistent to use it anyway"
-#: Formats of every figure a command writes (matplotlib's Agg raster and vector writers).
 
 #: One output of a command: (option, file or None when not asked for, accepted suffixes or
 #: None for any name).
@@ -195,11 +194,7 @@ def load_model(prog: str, args: argparse.Namespace, *, payload: float | None = N
     """
     from panelbot.model.loading import load_robot
 
-    xacro_args = xacro_arguments(args)
-    options: dict[str, Any] = dict(xacro_args)  # xacro arguments are any objects
-    if payload is not None:
-        _check_payload(payload, xacro_args)
-        options["payload"] = payload
+    options: dict[str, Any] = xacro_arguments(args, payload)  # payload: load_robot's own
     with _consistency(prog, args):
         return load_robot(args.model, inconsistent=_policy(args), **options)
 

@@ -13,36 +13,41 @@ The all-measures function :func:`panelbot.singularity.measures.measures` is not 
 its name is the name of its module.
 """
 
-from panelbot.singularity.along import (
-    generic_rank,
-    measures_along,
-    near_singular_along,
-    robot_jacobian_fn,
-    sampling_box,
-    sigma_min_along,
-)
-from panelbot.singularity.lost_motion import describe_lost_motion, null_directions
-from panelbot.singularity.measures import (
-    ROWS,
-    condition_number,
-    det,
-    manipulability,
-    near_singular,
-    numeric_rank,
-    row_slice,
-    select_rows,
-    sigma_min,
-    sigma_rank,
-    singular_values,
-)
-from panelbot.singularity.sets import SingularSet, Sweep, sweep, wrap_angle
-from panelbot.singularity.symbolic import (
-    chain,
-    formula_string,
-    jacobian_determinant,
-    maximal_minors,
-    symbolic_jacobian,
-)
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # what a type checker sees; at run time __getattr__ imports on use
+    from panelbot.singularity.along import (
+        generic_rank,
+        measures_along,
+        near_singular_along,
+        robot_jacobian_fn,
+        sampling_box,
+        sigma_min_along,
+    )
+    from panelbot.singularity.lost_motion import describe_lost_motion, null_directions
+    from panelbot.singularity.measures import (
+        ROWS,
+        condition_number,
+        det,
+        manipulability,
+        near_singular,
+        numeric_rank,
+        row_slice,
+        select_rows,
+        sigma_min,
+        sigma_rank,
+        singular_values,
+    )
+    from panelbot.singularity.sets import SingularSet, Sweep, sweep, wrap_angle
+    from panelbot.singularity.symbolic import (
+        chain,
+        formula_string,
+        jacobian_determinant,
+        maximal_minors,
+        symbolic_jacobian,
+    )
 
 __all__ = [
     "ROWS",
@@ -74,3 +79,19 @@ __all__ = [
     "symbolic_jacobian",
     "wrap_angle",
 ]
+
+
+def __getattr__(name: str) -> object:
+    # Imported on first use: importing one submodule runs this __init__ first, and eager
+    # imports here would load the sweep and the symbolic determinant with it (the torque
+    # job needs neither).
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from panelbot.singularity import along, lost_motion, measures, sets, symbolic
+
+    for module in (along, lost_motion, measures, sets, symbolic):
+        if hasattr(module, name):
+            value = getattr(module, name)
+            globals()[name] = value  # found once
+            return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")  # pragma: no cover
