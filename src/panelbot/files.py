@@ -84,7 +84,7 @@ def atomic_path(path: str | os.PathLike[str]) -> contextlib.AbstractContextManag
 
 @contextlib.contextmanager
 def _atomic_path(destination: Path) -> Iterator[Path]:
-    folder = destination.parent if str(destination.parent) else Path(".")
+    folder = destination.parent  # Path('x').parent is Path('.')
     if not folder.is_dir():
         raise PanelbotError(f"{destination}: output folder {folder} does not exist")
     handle, temporary = tempfile.mkstemp(
@@ -128,7 +128,7 @@ def check_output_path(
     target = Path(path)
     if formats is not None and target.suffix.lower() not in formats:
         raise InputError(f"{option} {path}: format must be one of {', '.join(formats)}")
-    folder = target.parent if str(target.parent) else Path(".")
+    folder = target.parent  # Path('x').parent is Path('.')
     if not folder.is_dir():
         raise InputError(f"{option} {path}: folder {folder} does not exist")
     if target.is_dir():

@@ -234,10 +234,3 @@ def _declares_payload(source: Path) -> bool:
     return (
         source.suffix == ".xacro" and source.is_file() and "payload" in declared_xacro_args(source)
     )
-
-
-def pretty_xml(text: str) -> str:
-    """Re-indent URDF text (used to compare generated files independent of whitespace)."""
-    import xml.dom.minidom  # here: only tests and scripts compare generated files
-
-    return xml.dom.minidom.parseString(text).toprettyxml(indent="  ")
